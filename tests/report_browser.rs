@@ -5,7 +5,8 @@
 //! does not reach stderr cannot pass silently.
 //!
 //! Needs `chromium` on the PATH (Debian: `apt-get install -y chromium`), or its path in
-//! `PREHENSILE_CHROMIUM`; without it the test prints why it is skipped and passes.
+//! `PREHENSILE_CHROMIUM`; without it the test prints why it is skipped and passes, unless
+//! `PREHENSILE_REQUIRE_CHROMIUM` is set (as `.ci/run` does), when a missing browser fails it.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
@@ -99,6 +100,10 @@ fn console(stderr: &str) -> Vec<String> {
 #[test]
 fn reports_render_in_chromium_without_console_errors() {
     let Some(browser) = chromium() else {
+        assert!(
+            std::env::var_os("PREHENSILE_REQUIRE_CHROMIUM").is_none(),
+            "PREHENSILE_REQUIRE_CHROMIUM is set but no chromium is on the PATH (apt-get install -y chromium)"
+        );
         eprintln!(
             "skipped: no chromium on the PATH (apt-get install -y chromium, or set PREHENSILE_CHROMIUM)"
         );
