@@ -367,3 +367,67 @@ fn the_ycb_cracker_box_is_gripped_across_its_thickness() {
     assert!((0.058..0.0725).contains(&g.width), "{}", g.width);
     assert!(g.closing[0].abs() > 0.95, "{:?}", g.closing);
 }
+
+/// A copy of a shipped test problem with `pose ...` added to its object block, planned.
+fn plan_posed(rel: &str, after: &str, pose: &str) -> Plan {
+    let text = std::fs::read_to_string(path(rel)).expect("test problem");
+    assert!(text.contains(after), "{rel} has no `{after}`");
+    let posed = text.replacen(after, &format!("{after}\n  pose {pose}"), 1);
+    let dir = std::env::temp_dir().join(format!("prehensile-pose-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let name: String = pose.chars().filter(char::is_ascii_alphanumeric).collect();
+    let file = dir.join(format!("{name}.grasp"));
+    std::fs::write(&file, posed).expect("write problem");
+    let p = plan_file(&file, &kb(), &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let _ = std::fs::remove_file(&file);
+    p
+}
+
+#[test]
+fn a_pose_turns_the_grip_with_the_object_and_keeps_its_mechanics() {
+    let upright = plan_of("tests/data/planner/block_1kg.grasp");
+    let turned = plan_posed(
+        "tests/data/planner/block_1kg.grasp",
+        "material metal",
+        "rpy(yaw: 90 deg)",
+    );
+    let moved = plan_posed(
+        "tests/data/planner/block_1kg.grasp",
+        "material metal",
+        "rpy(yaw: 90 deg, at: [100 mm, -20 mm, 0 mm])",
+    );
+    let (u, t, m) = (grip(&upright), grip(&turned), grip(&moved));
+    // Turned a quarter about z, the 40 mm pair closes along y.
+    assert!(t.closing[1].abs() > 1.0 - 1e-9, "closing {:?}", t.closing);
+    assert!((t.width - u.width).abs() < 1e-9);
+    assert!((t.force - u.force).abs() < 1e-9 * u.force);
+    for (x, want) in m.position.iter().zip([0.1, -0.02, 0.06]) {
+        assert!((x - want).abs() < 1e-9, "g {:?}", m.position);
+    }
+    // Laid on its side (roll 90 deg): 70 mm tall now, still the 40 mm pair, g at half height.
+    let laid = plan_posed(
+        "tests/data/planner/block_1kg.grasp",
+        "material metal",
+        "rpy(roll: 90 deg)",
+    );
+    let l = grip(&laid);
+    assert!((l.width - 0.04).abs() < 1e-9, "width {}", l.width);
+    assert!((l.position[2] - 0.035).abs() < 1e-9, "g {:?}", l.position);
+}
+
+#[test]
+fn a_cylinder_laid_down_keeps_its_caps_as_faces() {
+    // Standing, the caps are horizontal and 120 mm apart (too wide); laid along x they are still
+    // true faces, found in the turned frame: the same one too-wide pair, not a lost one.
+    let laid = plan_posed(
+        "tests/data/planner/cylinder.grasp",
+        "length: 120 mm)",
+        "rpy(pitch: 90 deg)",
+    );
+    assert_eq!(laid.status, Status::Ok, "{:?}", laid.reason);
+    assert_eq!(count(&laid, Reason::TooWide), 1);
+    let g = grip(&laid);
+    assert!((g.width - 0.05).abs() < 1e-6, "width {}", g.width);
+    // Across the axis, which now lies along x.
+    assert!(g.closing[0].abs() < 1e-6, "closing {:?}", g.closing);
+}

@@ -3,7 +3,7 @@
 
 use std::path::{Path, PathBuf};
 
-use nalgebra::{Isometry3, Point3};
+use nalgebra::{Isometry3, Point3, Vector3};
 use parry3d_f64::math::Pose;
 use parry3d_f64::shape::SharedShape;
 use serde::Serialize;
@@ -43,6 +43,8 @@ pub struct ObjectModel {
     exact: SharedShape,
     /// Pose of `exact` in the model frame.
     exact_pose: Isometry3<f64>,
+    /// The rigid motion applied since the model was made (its canonical frame in the world).
+    moved: Isometry3<f64>,
     mass: MassProperties,
     obb: OrientedBox,
     classification: Classification,
@@ -125,6 +127,7 @@ impl ObjectModel {
             mesh,
             exact: shape,
             exact_pose: from_pose(&pose),
+            moved: Isometry3::identity(),
             mass: props,
             obb,
             classification,
@@ -198,6 +201,7 @@ impl ObjectModel {
             mesh,
             exact,
             exact_pose: Isometry3::identity(),
+            moved: Isometry3::identity(),
             mass: props,
             obb,
             classification,
@@ -212,6 +216,7 @@ impl ObjectModel {
         let mut m = self.clone();
         m.mesh = self.mesh.transformed(iso);
         m.exact_pose = iso * self.exact_pose;
+        m.moved = iso * self.moved;
         let r = iso.rotation.to_rotation_matrix();
         m.mass.centre_of_mass = iso * self.mass.centre_of_mass;
         m.mass.inertia = r.matrix() * self.mass.inertia * r.matrix().transpose();
@@ -230,6 +235,11 @@ impl ObjectModel {
             ModelSource::Primitive { primitive } => Some(*primitive),
             ModelSource::Mesh { .. } => None,
         }
+    }
+
+    /// The primitive's axis (its canonical z) where the model now stands.
+    pub fn primitive_axis(&self) -> Vector3<f64> {
+        self.moved.rotation * Vector3::z()
     }
 
     /// The mesh (for primitives, their tessellation).

@@ -37,10 +37,12 @@ pub fn min_pad_facet_area(pad: [f64; 2], surface_area: f64) -> f64 {
 
 /// True when a facet is a real plane of the primitive, not a strip of its tessellation: a
 /// cylinder or cone keeps its flat caps, a sphere or capsule has none.
-fn is_true_face(p: &Primitive, f: &Facet) -> bool {
+fn is_true_face(p: &Primitive, axis: &Vector3<f64>, f: &Facet) -> bool {
     match p {
         Primitive::Box { .. } => true,
-        Primitive::Cylinder { .. } | Primitive::Cone { .. } => f.normal.z.abs() > 1.0 - 1e-9,
+        Primitive::Cylinder { .. } | Primitive::Cone { .. } => {
+            f.normal.dot(axis).abs() > 1.0 - 1e-9
+        }
         Primitive::Sphere { .. } | Primitive::Capsule { .. } => false,
     }
 }
@@ -57,7 +59,8 @@ pub fn gripper_face_pairs(
     let min_area = min_pad_facet_area(pad, model.mesh().area()).max(params.min_facet_area);
     let mut facets = facets_min_area(model.mesh(), angle_tolerance, min_area);
     if let Some(p) = model.primitive() {
-        facets.retain(|f| is_true_face(&p, f));
+        let axis = model.primitive_axis();
+        facets.retain(|f| is_true_face(&p, &axis, f));
     }
     facets.truncate(MAX_PAIR_FACETS);
     let search = face_pair_search(&facets, params)?;

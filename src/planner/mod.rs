@@ -103,12 +103,17 @@ pub fn plan(problem: &Problem, inf: &Inference) -> Result<Plan, PlanError> {
     let hand = settings::hand_model(inf, problem, &mut notes)?;
     let params = settings::planner_params(inf, &mut notes);
     let model = problem.model.as_ref();
-    let mass = model.map(|m| m.mass_properties().mass).unwrap_or_else(|| {
-        inf.fact("object.mass")
-            .and_then(|f| f.value.as_ref())
-            .and_then(|v| v.as_quantity())
-            .map_or(0.0, |q| q.value)
-    });
+    // The mass the rules saw (a REPL `set object.mass` or a block fact included) is the load;
+    // the model's own mass is the fallback when the fact is missing or not a positive mass.
+    let fact_mass = inf
+        .fact("object.mass")
+        .and_then(|f| f.value.as_ref())
+        .and_then(|v| v.as_quantity())
+        .filter(|q| q.dim == crate::units::Dim::MASS && q.value.is_finite() && q.value > 0.0)
+        .map(|q| q.value);
+    let mass = fact_mass
+        .or_else(|| model.map(|m| m.mass_properties().mass))
+        .unwrap_or(0.0);
     let load = settings::load_model(inf, problem, mass);
     let placement = model.map(|m| Placement::of(problem, m));
     let object = object_summary(problem, inf, placement.as_ref(), mass);

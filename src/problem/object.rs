@@ -3,6 +3,8 @@
 
 use std::path::PathBuf;
 
+use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+
 use crate::dsl::ast::{EntityDecl, Expr, ExprKind, Span};
 use crate::engine::{InputEntity, Provenance, Value, constant};
 use crate::geometry::{MassSpec, ObjectModel, Primitive};
@@ -109,6 +111,63 @@ fn primitive(ctx: &Ctx<'_>, e: &Expr) -> Result<Primitive, ProblemError> {
     Ok(p)
 }
 
+fn angle_arg(ctx: &Ctx<'_>, e: &Expr, what: &str) -> Result<f64, ProblemError> {
+    match constant(e, ctx.kb.taxonomies()) {
+        Ok(Value::Quantity(q)) if q.dim == Dim::ANGLE => Ok(q.value),
+        Ok(v) => Err(ctx.invalid(
+            e.span,
+            format!("{what} must be an angle, got {} ({v})", v.type_name()),
+        )),
+        Err(err) => Err(ctx.invalid(err.span, err.message)),
+    }
+}
+
+/// `rpy(roll: .., pitch: .., yaw: .., at: [x, y, z])`: the object's model turned about the
+/// fixed world axes x (roll), then y (pitch), then z (yaw), as URDF's `rpy` and ROS's
+/// `quaternion_from_euler` do, then moved by `at`. Every argument is optional.
+fn pose(ctx: &Ctx<'_>, e: &Expr) -> Result<Isometry3<f64>, ProblemError> {
+    let usage = "`pose` takes rpy(roll: A, pitch: A, yaw: A, at: [x, y, z]), e.g. `pose rpy(roll: 90 deg)`";
+    let ExprKind::Call { func, args } = &e.kind else {
+        return Err(ctx.invalid(e.span, usage));
+    };
+    if func.name != "rpy" {
+        return Err(ctx.invalid(func.span, usage));
+    }
+    const PARAMS: [&str; 4] = ["roll", "pitch", "yaw", "at"];
+    let mut angles = [0.0; 3];
+    let mut at = [0.0; 3];
+    for (i, a) in args.iter().enumerate() {
+        let name = match &a.name {
+            Some(n) => n.name.as_str(),
+            None => match PARAMS.get(i) {
+                Some(p) => p,
+                None => return Err(ctx.invalid(a.span, "rpy(...) takes 4 arguments")),
+            },
+        };
+        match name {
+            "roll" => angles[0] = angle_arg(ctx, &a.value, "roll")?,
+            "pitch" => angles[1] = angle_arg(ctx, &a.value, "pitch")?,
+            "yaw" => angles[2] = angle_arg(ctx, &a.value, "yaw")?,
+            "at" => {
+                let v = constant(&a.value, ctx.kb.taxonomies())
+                    .map_err(|e| ctx.invalid(e.span, e.message))?;
+                at = super::lengths3(ctx, &v, a.value.span, "at")?;
+            }
+            other => {
+                return Err(ctx.invalid(
+                    a.span,
+                    format!("rpy(...) takes roll, pitch, yaw and at, not `{other}`"),
+                ));
+            }
+        }
+    }
+    let [roll, pitch, yaw] = angles;
+    Ok(Isometry3::from_parts(
+        Translation3::new(at[0], at[1], at[2]),
+        UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+    ))
+}
+
 /// The object's entity, its model (for a primitive or a mesh) and the loader's notes.
 pub(super) fn load(
     ctx: &Ctx<'_>,
@@ -134,6 +193,7 @@ pub(super) fn load(
     let mut scale: Option<f64> = None;
     let mut mass: Option<(Quantity, Span)> = None;
     let mut density: Option<(Quantity, Span)> = None;
+    let mut placed: Option<(Isometry3<f64>, Span)> = None;
     for p in body {
         match p.key.name.as_str() {
             "shape" => {
@@ -171,7 +231,12 @@ pub(super) fn load(
             }
             "mass" => mass = Some((ctx.quantity(p, Dim::MASS, "mass")?, p.span)),
             "density" => density = Some((ctx.quantity(p, Dim::DENSITY, "density")?, p.span)),
-            "pose" => notes.push("the object's pose is not used to choose a grasp type".into()),
+            "pose" => {
+                if placed.is_some() {
+                    return Err(ctx.invalid(p.span, "an object has one pose"));
+                }
+                placed = Some((pose(ctx, &p.value)?, p.span));
+            }
             "material" => {
                 let v = ctx.value(p)?;
                 let Some(m) = v.as_text().map(str::to_string) else {
@@ -199,6 +264,9 @@ pub(super) fn load(
     }
     let Some(shape) = shape else {
         // Facts given directly: nothing to compute.
+        if placed.is_some() {
+            notes.push("the object has no shape or mesh, so its pose is not used".into());
+        }
         return Ok((ent, None, notes));
     };
     let material_density = ent
@@ -246,12 +314,16 @@ pub(super) fn load(
             )
         }
     };
-    let model = model.map_err(|source| super::ProblemError::Geometry {
+    let mut model = model.map_err(|source| super::ProblemError::Geometry {
         file: ctx.file.to_string(),
         span,
         location: ctx.lines.locate(span.start),
         source: Box::new(source),
     })?;
+    if let Some((iso, _)) = placed {
+        // Rigid motion: the shape facts (class, extents, mass) stay; where the part stands changes.
+        model = model.transformed(&iso);
+    }
     let facts = model.facts();
     for w in &facts.warnings {
         notes.push(format!("geometry: {w}"));

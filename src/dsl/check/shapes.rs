@@ -1,5 +1,5 @@
 //! The shapes the language itself knows (docs/LANGUAGE.md, problem files): `box`, `cylinder`,
-//! `sphere`, `cone`, `capsule` and `plane`. A builtin of the same name in the engine's registry
+//! `sphere`, `cone`, `capsule`, `plane`, and `rpy` for an object's pose. A builtin of the same name in the engine's registry
 //! takes precedence.
 
 use super::super::types::{BuiltinSig, ParamSig, Ty};
@@ -60,6 +60,15 @@ pub fn shape_signatures() -> Vec<BuiltinSig> {
             "capsule",
             vec![p("diameter", length(), true), p("length", length(), true)],
             "a capsule: diameter and overall length",
+        ),
+        shape(
+            "rpy",
+            vec![
+                p("roll", Ty::Quantity(Dim::ANGLE), false),
+                p("pitch", Ty::Quantity(Dim::ANGLE), false),
+                p("yaw", Ty::Quantity(Dim::ANGLE), false),
+            ],
+            "an object's pose: turned about the world's x (roll), then y (pitch), then z (yaw), then moved by `at`",
         ),
         BuiltinSig {
             name: "plane".into(),
