@@ -10,7 +10,7 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use prehensile::builtins::registry;
 use prehensile::engine::{Inference, RunOptions};
 use prehensile::kb::KnowledgeBase;
-use prehensile::planner::{plan, plan_file};
+use prehensile::planner::{PlanOptions, plan, plan_file, plan_with};
 use prehensile::problem::{LoadOptions, Problem, load_file};
 
 /// A closed can: `segments` around, `rings` bands up the side, fan caps (2 s (rings + 1)
@@ -120,6 +120,10 @@ fn bench(c: &mut Criterion) {
         let (problem, inf) = load(&file, &kb);
         g.bench_function(format!("{name}: plan"), |b| {
             b.iter(|| plan(black_box(&problem), black_box(&inf)).expect("plans"))
+        });
+        let text_only = PlanOptions { drawing: false };
+        g.bench_function(format!("{name}: plan without drawing"), |b| {
+            b.iter(|| plan_with(black_box(&problem), black_box(&inf), &text_only).expect("plans"))
         });
         g.bench_function(format!("{name}: infer + plan"), |b| {
             b.iter(|| {

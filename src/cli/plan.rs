@@ -24,7 +24,7 @@ use crate::builtins::registry;
 use crate::engine::RunOptions;
 use crate::kb::KnowledgeBase;
 use crate::planner::text::{TextOptions, render};
-use crate::planner::{SCHEMA, Status, plan, plan_file};
+use crate::planner::{PlanOptions, SCHEMA, Status, plan_file, plan_with};
 use crate::problem::{LoadOptions, load_file};
 
 /// Output formats of `plan`.
@@ -105,7 +105,11 @@ pub fn run(args: PlanArgs) -> Outcome {
         Ok(i) => i,
         Err(e) => return super::input_error("plan", e),
     };
-    let p = match plan(&loaded.problem, &inf) {
+    // The text answer draws nothing: skip the silhouettes.
+    let opts = PlanOptions {
+        drawing: format != PlanFormat::Text,
+    };
+    let p = match plan_with(&loaded.problem, &inf, &opts) {
         Ok(p) => p,
         Err(e) => return super::input_error("plan", format!("{}: {e}", file.display())),
     };

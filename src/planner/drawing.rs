@@ -33,10 +33,14 @@ pub fn of(model: &ObjectModel, placement: &Placement, obstacles: &[ObstacleSpec]
         .collect();
     let (lo, hi) = bounds(&world);
     let triangles = model.mesh().triangles();
+    let report = model.mesh().report();
+    // A closed, consistently wound mesh is covered, in any view, by its faces turned towards the
+    // viewer alone: half the triangles, and half the work of the union.
+    let closed = report.watertight && report.winding_consistent;
     Drawing {
-        top: outline(&world, triangles, 0, 1),
-        front: outline(&world, triangles, 0, 2),
-        side: outline(&world, triangles, 1, 2),
+        top: outline(&world, triangles, 0, 1, closed),
+        front: outline(&world, triangles, 0, 2, closed),
+        side: outline(&world, triangles, 1, 2, closed),
         bounds: [lo, hi],
         support: placement.support,
         obstacles: obstacles
@@ -102,8 +106,15 @@ fn bounds(points: &[[f64; 3]]) -> ([f64; 3], [f64; 3]) {
     (lo, hi)
 }
 
-/// The silhouette of the triangles projected on axes `u` and `v`.
-fn outline(points: &[[f64; 3]], triangles: &[[u32; 3]], u: usize, v: usize) -> Outline {
+/// The silhouette of the triangles projected on axes `u` and `v`; with `front_only`, of those
+/// whose outward normal points along u x v (enough for a closed mesh).
+fn outline(
+    points: &[[f64; 3]],
+    triangles: &[[u32; 3]],
+    u: usize,
+    v: usize,
+    front_only: bool,
+) -> Outline {
     let at = |i: u32| {
         points.get(i as usize).map(|p| Coord {
             x: p.get(u).copied().unwrap_or(0.0),
@@ -129,7 +140,7 @@ fn outline(points: &[[f64; 3]], triangles: &[[u32; 3]], u: usize, v: usize) -> O
         .filter_map(|t| {
             let (a, b, c) = (at(t[0])?, at(t[1])?, at(t[2])?);
             let cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-            if cross.abs() * 0.5 <= MIN_TRIANGLE_AREA * view_area {
+            if cross.abs() * 0.5 <= MIN_TRIANGLE_AREA * view_area || (front_only && cross < 0.0) {
                 return None;
             }
             // The union's fill rule counts windings: every triangle counter-clockwise.
@@ -236,7 +247,7 @@ mod tests {
         ];
         let mesh = Mesh::new(vertices.clone(), triangles.clone()).expect("mesh");
         let world: Vec<[f64; 3]> = mesh.vertices().iter().map(|p| [p.x, p.y, p.z]).collect();
-        let o = outline(&world, mesh.triangles(), 0, 1);
+        let o = outline(&world, mesh.triangles(), 0, 1, false);
         assert_eq!(o.rings.iter().filter(|r| r.hole).count(), 1, "{o:?}");
         let total: f64 = o
             .rings
@@ -244,5 +255,45 @@ mod tests {
             .map(|r| area(r).abs() * if r.hole { -1.0 } else { 1.0 })
             .sum();
         assert!((total - 8.0).abs() < 1e-9, "{o:?}");
+    }
+
+    #[test]
+    fn a_closed_mesh_seen_by_its_front_faces_has_the_whole_silhouette() {
+        // A torus-like closed mesh is not at hand; a cylinder turned off its axes is closed and
+        // shows an ellipse-capped band in each view.
+        let model = ObjectModel::from_primitive(
+            Primitive::Cylinder {
+                radius: 0.02,
+                length: 0.1,
+            },
+            MassSpec::Mass(0.2),
+        )
+        .expect("cylinder")
+        .transformed(&nalgebra::Isometry3::rotation(nalgebra::Vector3::new(
+            0.4, 0.7, 0.1,
+        )));
+        let r = model.mesh().report();
+        assert!(r.watertight && r.winding_consistent);
+        let world: Vec<[f64; 3]> = model
+            .mesh()
+            .vertices()
+            .iter()
+            .map(|p| [p.x, p.y, p.z])
+            .collect();
+        let signed = |o: &Outline| -> f64 {
+            o.rings
+                .iter()
+                .map(|r| area(r).abs() * if r.hole { -1.0 } else { 1.0 })
+                .sum()
+        };
+        for (u, v) in [(0, 1), (0, 2), (1, 2)] {
+            let all = outline(&world, model.mesh().triangles(), u, v, false);
+            let front = outline(&world, model.mesh().triangles(), u, v, true);
+            let (a, f) = (signed(&all), signed(&front));
+            assert!(
+                a > 0.0 && (a - f).abs() < 1e-3 * a,
+                "view {u}{v}: {a} vs {f}"
+            );
+        }
     }
 }

@@ -96,8 +96,32 @@ pub fn plan_file(
     Ok(plan(&loaded.problem, &inf)?)
 }
 
-/// Plans a grip for a problem whose inference has run.
+/// What a plan computes beyond the grip itself.
+#[derive(Clone, Copy, Debug, PartialEq, Eq)]
+pub struct PlanOptions {
+    /// The drawing reports and the JSON carry (the object's silhouettes in three views): the
+    /// union of every projected triangle, the costliest step on a large mesh, and not needed
+    /// for the text answer.
+    pub drawing: bool,
+}
+
+impl Default for PlanOptions {
+    fn default() -> Self {
+        PlanOptions { drawing: true }
+    }
+}
+
+/// Plans a grip for a problem whose inference has run, with its drawing.
 pub fn plan(problem: &Problem, inf: &Inference) -> Result<Plan, PlanError> {
+    plan_with(problem, inf, &PlanOptions::default())
+}
+
+/// Plans a grip for a problem whose inference has run; `opts` says what else to compute.
+pub fn plan_with(
+    problem: &Problem,
+    inf: &Inference,
+    opts: &PlanOptions,
+) -> Result<Plan, PlanError> {
     let mut notes: Vec<String> = inf.notes.iter().map(|n| n.text.clone()).collect();
     notes.extend(inf.warnings.iter().cloned());
     let hand = settings::hand_model(inf, problem, &mut notes)?;
@@ -146,6 +170,7 @@ pub fn plan(problem: &Problem, inf: &Inference) -> Result<Plan, PlanError> {
         notes: Vec::new(),
         drawing: model
             .zip(placement.as_ref())
+            .filter(|_| opts.drawing)
             .map(|(m, p)| drawing::of(m, p, &problem.obstacles)),
     };
     let Some(choice) = &inf.chosen else {

@@ -126,7 +126,8 @@ fn angle_arg(ctx: &Ctx<'_>, e: &Expr, what: &str) -> Result<f64, ProblemError> {
 /// fixed world axes x (roll), then y (pitch), then z (yaw), as URDF's `rpy` and ROS's
 /// `quaternion_from_euler` do, then moved by `at`. Every argument is optional.
 fn pose(ctx: &Ctx<'_>, e: &Expr) -> Result<Isometry3<f64>, ProblemError> {
-    let usage = "`pose` takes rpy(roll: A, pitch: A, yaw: A, at: [x, y, z]), e.g. `pose rpy(roll: 90 deg)`";
+    let usage =
+        "`pose` takes rpy(roll: A, pitch: A, yaw: A, at: [x, y, z]), e.g. `pose rpy(roll: 90 deg)`";
     let ExprKind::Call { func, args } = &e.kind else {
         return Err(ctx.invalid(e.span, usage));
     };
