@@ -230,7 +230,163 @@ fn help_documents_the_format() {
         "distance_to_hull",
         "cone edge j = n + mu",
         "EXIT STATUS",
+        "third_finger",
+        "feasible_locations",
     ] {
         assert!(h.contains(needle), "--help lacks `{needle}`:\n{h}");
     }
+}
+
+/// The seed's figure 8: fingers on parallel faces, offset beyond their cones, and two places for
+/// a third finger: on the side face below finger 2 (works) and on the top (cannot).
+const THIRD: &str = r#"{"contacts": [{"point": [-1, 0], "normal": [1, 0]},
+                                     {"point": [1, 1.5], "normal": [-1, 0]}],
+  "mu": 0.5,
+  "third_finger": {"candidates": [{"point": [1, -0.5], "normal": [-1, 0]},
+                                  {"point": [0, 2], "normal": [0, -1]}]}}"#;
+
+/// Solves the pair's statics for a given third-finger force by hand: f1 + f2 + f3 = 0, moments
+/// about the origin, and the squeeze (f1 . u - f2 . u) / 2 = 1. Returns (f1, f2).
+fn pair_forces(p1: [f64; 2], p2: [f64; 2], q: [f64; 2], f3: [f64; 2]) -> ([f64; 2], [f64; 2]) {
+    let cross = |a: [f64; 2], b: [f64; 2]| a[0] * b[1] - a[1] * b[0];
+    let d = [p2[0] - p1[0], p2[1] - p1[1]];
+    let l = (d[0] * d[0] + d[1] * d[1]).sqrt();
+    let u = [d[0] / l, d[1] / l];
+    // Unknowns x = (f1x, f1y, f2x, f2y).
+    let a = nalgebra::Matrix4::new(
+        1.0,
+        0.0,
+        1.0,
+        0.0, //
+        0.0,
+        1.0,
+        0.0,
+        1.0, //
+        -p1[1],
+        p1[0],
+        -p2[1],
+        p2[0], //
+        u[0] / 2.0,
+        u[1] / 2.0,
+        -u[0] / 2.0,
+        -u[1] / 2.0,
+    );
+    let b = nalgebra::Vector4::new(-f3[0], -f3[1], -cross(q, f3), 1.0);
+    let x = a.lu().solve(&b).expect("the statics are solvable");
+    ([x[0], x[1]], [x[2], x[3]])
+}
+
+/// The angle of `f` from the inward normal `n`, in radians (pi when it pulls); 0 for a force
+/// that vanishes (a vertex of the region where one finger's force is zero).
+fn off_normal(f: [f64; 2], n: [f64; 2]) -> f64 {
+    if f[0].hypot(f[1]) < 1e-9 {
+        return 0.0;
+    }
+    let dot = f[0] * n[0] + f[1] * n[1];
+    let cross = n[0] * f[1] - n[1] * f[0];
+    cross.atan2(dot).abs()
+}
+
+#[test]
+fn a_third_finger_restores_the_offset_pair_inside_every_cone() {
+    let o = run(&[], Some(THIRD));
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["nguyen"]["antipodal"], false);
+    let t = &v["third_finger"];
+    assert_eq!(t["squeeze_holds"], false);
+    assert_eq!(t["feasible_locations"], serde_json::json!([0]));
+    assert_eq!(t["candidates"][1]["feasible"], false);
+    let phi = 0.5f64.atan();
+    let side = &t["candidates"][0];
+    let [lo, hi] = [0, 1].map(|i| side["direction_from_normal"][i].as_f64().expect("angle"));
+    assert!(
+        -phi - 1e-9 <= lo && lo < hi && hi <= phi + 1e-9,
+        "{lo} {hi}"
+    );
+    // Every vertex of the working region holds the part with all three forces in their cones,
+    // checked by solving the statics here, independently of the solver.
+    let region = side["region"].as_array().expect("a region");
+    assert!(region.len() >= 3, "{region:?}");
+    let mut least = f64::INFINITY;
+    for r in region {
+        let f3 = [0, 1].map(|i| r[i].as_f64().expect("a number"));
+        let (f1, f2) = pair_forces([-1.0, 0.0], [1.0, 1.5], [1.0, -0.5], f3);
+        for (f, n) in [(f1, [1.0, 0.0]), (f2, [-1.0, 0.0]), (f3, [-1.0, 0.0])] {
+            assert!(
+                off_normal(f, n) <= phi + 1e-7,
+                "{f:?} leaves its cone at {r}"
+            );
+        }
+        least = least.min((f3[0] * f3[0] + f3[1] * f3[1]).sqrt());
+    }
+    let min = num(side, "magnitude_min");
+    let max = num(side, "magnitude_max");
+    assert!(
+        0.0 < min && min <= least + 1e-9 && least < max,
+        "{min} {least} {max}"
+    );
+    // A push from above never works: sample its whole cone and magnitudes.
+    for k in 0..=40 {
+        let a = -phi + 2.0 * phi * f64::from(k) / 40.0;
+        for m in [0.1, 0.5, 1.0, 2.0, 5.0] {
+            let f3 = [m * a.sin(), -m * a.cos()];
+            let (f1, f2) = pair_forces([-1.0, 0.0], [1.0, 1.5], [0.0, 2.0], f3);
+            let held = off_normal(f1, [1.0, 0.0]) <= phi && off_normal(f2, [-1.0, 0.0]) <= phi;
+            assert!(!held, "a push from above at {a} rad x {m} holds");
+        }
+    }
+    // Without the request the output has no third_finger key (the format is unchanged).
+    let plain = THIRD.replace(
+        r#",
+  "third_finger": {"candidates": [{"point": [1, -0.5], "normal": [-1, 0]},
+                                  {"point": [0, 2], "normal": [0, -1]}]}"#,
+        "",
+    );
+    let p = json(&run(&[], Some(&plain)));
+    assert!(
+        p.get("third_finger").is_none() && p.get("nguyen").is_some(),
+        "{p}"
+    );
+}
+
+#[test]
+fn bad_third_finger_requests_name_their_field() {
+    let pair = r#""contacts": [{"point": [-1, 0], "normal": [1, 0]}, {"point": [1, 1.5], "normal": [-1, 0]}]"#;
+    rejected(
+        &format!(
+            r#"{{{pair}, "third_finger": {{"candidates": [{{"point": [1], "normal": [-1, 0]}}]}}}}"#
+        ),
+        "third_finger.candidates[0].point",
+    );
+    rejected(
+        &format!(
+            r#"{{{pair}, "third_finger": {{"candidates": [{{"point": [1, 0], "normal": [0, 0]}}]}}}}"#
+        ),
+        "third_finger.candidates[0].normal",
+    );
+    rejected(
+        &format!(r#"{{{pair}, "third_finger": {{"candidates": []}}}}"#),
+        "third_finger.candidates",
+    );
+    rejected(
+        &format!(
+            r#"{{{pair}, "third_finger": {{"candidates": [{{"point": [1, 0], "normal": [-1, 0]}}], "mu": -1}}}}"#
+        ),
+        "third_finger.mu",
+    );
+    rejected(
+        &format!(
+            r#"{{{pair}, "third_finger": {{"candidates": [{{"point": [1, 0], "normal": [-1, 0]}}], "spin": 1}}}}"#
+        ),
+        "third_finger.spin: unknown field",
+    );
+    rejected(
+        r#"{"contacts": [{"point": [1, 0, 0], "normal": [-1, 0, 0]}, {"point": [-1, 0, 0], "normal": [1, 0, 0]}], "third_finger": {"candidates": []}}"#,
+        "third_finger: the third-finger analysis is planar",
+    );
+    rejected(
+        r#"{"contacts": [{"point": [1, 0], "normal": [-1, 0]}], "third_finger": {"candidates": [{"point": [1, 0], "normal": [-1, 0]}]}}"#,
+        "this grasp has 1 contacts",
+    );
 }

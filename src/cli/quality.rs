@@ -19,6 +19,14 @@ INPUT (a grasp object, or a list of them; a list gives a list out):
   normalised). \"tangent\" is optional. Two-component points and normals make a planar grasp
   (wrenches (fx, fy, tz), exact two-edge cones).
 
+THIRD FINGER (the seed's figures 8-9; planar two-contact grasps only):
+  add \"third_finger\": {\"candidates\": [{\"point\": [x,y], \"normal\": [x,y]}, ...],
+                       \"mu\": <the grasp's mu>, \"external\": {\"force\": [fx,fy], \"torque\": t}}
+  and the answer gains \"third_finger\": squeeze_holds, feasible_locations (the candidates where
+  a third push restores equilibrium with every force in its cone) and, per candidate,
+  direction_range and direction_from_normal (rad), magnitude_min and magnitude_max, unbounded,
+  and the polygon of working forces (region), all relative to the squeeze of the pair (1).
+
 CONVENTIONS:
   cone edge j = n + mu (cos(2 pi j/m) t1 + sin(2 pi j/m) t2), j = 0..m-1, t2 = n x t1, with t1
   the given tangent, else normalise(n x e_k) for the coordinate axis e_k least aligned with n;

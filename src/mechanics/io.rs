@@ -14,6 +14,10 @@
 //! `t1` the given tangent (its normal component removed) or, by default,
 //! `normalise(n x e_k)` for the coordinate axis `e_k` least aligned with `n`, and `t2 = n x t1`.
 //!
+//! A planar two-contact grasp may add `"third_finger": {"candidates": [{"point", "normal"}],
+//! "mu", "external": {"force", "torque"}}`: the answer then carries the
+//! [`third_finger`](super::regrasp::third_finger) analysis of every candidate location.
+//!
 //! The input is parsed by hand from a `serde_json::Value` so every error names its place:
 //! `grasp 2: contacts[1].normal: must be a non-zero vector`.
 //!
@@ -32,6 +36,7 @@ use super::error::MechanicsError;
 use super::quality::{
     MAX_EDGES, PlanarQualityParams, QualityParams, QualityReport, SolverInfo, analyse,
 };
+use super::regrasp::{PlanarWrench, ThirdFinger, third_finger};
 use super::wrench::{
     check_params, check_planar_params, planar_wrenches_from_frames, wrenches_from_frames,
 };
@@ -62,7 +67,18 @@ pub enum GraspRequest {
     Planar {
         contacts: Vec<PlanarContact>,
         params: PlanarQualityParams,
+        /// Where a third finger would restore the pair (two contacts only).
+        third_finger: Option<ThirdFingerRequest>,
     },
+}
+
+/// The seed's third finger (figures 8-9) for a planar two-finger grip: candidate locations,
+/// their friction, and an optional external wrench on the part.
+#[derive(Clone, Debug, PartialEq)]
+pub struct ThirdFingerRequest {
+    pub candidates: Vec<PlanarContact>,
+    pub mu: f64,
+    pub external: Option<PlanarWrench>,
 }
 
 const KEYS: &[&str] = &[
@@ -73,8 +89,99 @@ const KEYS: &[&str] = &[
     "center",
     "contact",
     "patch_radius",
+    "third_finger",
 ];
 const CONTACT_KEYS: &[&str] = &["point", "normal", "tangent"];
+const THIRD_KEYS: &[&str] = &["candidates", "mu", "external"];
+const EXTERNAL_KEYS: &[&str] = &["force", "torque"];
+
+/// A planar point or normal: exactly two numbers.
+fn planar(path: &str, v: Option<&Value>) -> Result<Vector2<f64>, InputError> {
+    let Some(v) = v else {
+        return Err(err(path, "missing"));
+    };
+    match vector(path, v)?.as_slice() {
+        [x, y] => Ok(Vector2::new(*x, *y)),
+        other => Err(err(
+            path,
+            format!("expected 2 numbers (a planar grasp), got {}", other.len()),
+        )),
+    }
+}
+
+/// `third_finger`: `{"candidates": [{"point", "normal"}], "mu": 0.5, "external": {"force",
+/// "torque"}}`; `mu` defaults to the grasp's.
+fn parse_third_finger(v: &Value, grasp_mu: f64) -> Result<ThirdFingerRequest, InputError> {
+    let Value::Object(obj) = v else {
+        return Err(err(
+            "third_finger",
+            format!("expected an object, got {}", kind(v)),
+        ));
+    };
+    check_keys("third_finger", obj, THIRD_KEYS)?;
+    let cs = match obj.get("candidates") {
+        Some(Value::Array(cs)) if !cs.is_empty() => cs,
+        Some(Value::Array(_)) => {
+            return Err(err(
+                "third_finger.candidates",
+                "needs at least one candidate location",
+            ));
+        }
+        Some(other) => {
+            return Err(err(
+                "third_finger.candidates",
+                format!("expected an array, got {}", kind(other)),
+            ));
+        }
+        None => {
+            return Err(err(
+                "third_finger.candidates",
+                "missing (a list of {point, normal})",
+            ));
+        }
+    };
+    let mut candidates = Vec::with_capacity(cs.len());
+    for (i, c) in cs.iter().enumerate() {
+        let at = format!("third_finger.candidates[{i}]");
+        let Value::Object(co) = c else {
+            return Err(err(at, format!("expected an object, got {}", kind(c))));
+        };
+        check_keys(&at, co, &["point", "normal"])?;
+        let point = planar(&format!("{at}.point"), co.get("point"))?;
+        let normal = planar(&format!("{at}.normal"), co.get("normal"))?;
+        candidates.push(PlanarContact::new(Point2::from(point), normal));
+    }
+    let mu = match obj.get("mu").filter(|v| !v.is_null()) {
+        Some(v) => number("third_finger.mu", v)?,
+        None => grasp_mu,
+    };
+    let external = match obj.get("external").filter(|v| !v.is_null()) {
+        None => None,
+        Some(Value::Object(e)) => {
+            check_keys("third_finger.external", e, EXTERNAL_KEYS)?;
+            let force = match e.get("force") {
+                Some(_) => planar("third_finger.external.force", e.get("force"))?,
+                None => Vector2::zeros(),
+            };
+            let torque = match e.get("torque").filter(|v| !v.is_null()) {
+                Some(t) => number("third_finger.external.torque", t)?,
+                None => 0.0,
+            };
+            Some(PlanarWrench { force, torque })
+        }
+        Some(other) => {
+            return Err(err(
+                "third_finger.external",
+                format!("expected an object {{force, torque}}, got {}", kind(other)),
+            ));
+        }
+    };
+    Ok(ThirdFingerRequest {
+        candidates,
+        mu,
+        external,
+    })
+}
 
 fn kind(v: &Value) -> &'static str {
     match v {
@@ -265,6 +372,12 @@ pub fn parse_grasp(v: &Value) -> Result<GraspRequest, InputError> {
     }
     let at = |v: &[f64], i: usize| v.get(i).copied().unwrap_or(0.0);
     let req = if dim == 3 {
+        if get("third_finger").is_some() {
+            return Err(err(
+                "third_finger",
+                "the third-finger analysis is planar: give two-component points and normals",
+            ));
+        }
         let contacts = raw
             .iter()
             .map(|(p, n, t)| Contact {
@@ -306,8 +419,22 @@ pub fn parse_grasp(v: &Value) -> Result<GraspRequest, InputError> {
             })
             .collect();
         let center = center.map_or(Point2::origin(), |c| Point2::new(at(&c, 0), at(&c, 1)));
+        let third_finger = match get("third_finger") {
+            None => None,
+            Some(_) if raw.len() != 2 => {
+                return Err(err(
+                    "third_finger",
+                    format!(
+                        "a third finger completes a two-finger grip; this grasp has {} contacts",
+                        raw.len()
+                    ),
+                ));
+            }
+            Some(v) => Some(parse_third_finger(v, mu)?),
+        };
         GraspRequest::Planar {
             contacts,
+            third_finger,
             params: PlanarQualityParams {
                 mu,
                 torque_scale,
@@ -416,7 +543,33 @@ pub struct QualityResponse {
     pub contacts: Vec<ContactInfo>,
     pub wrench_count: usize,
     pub solver: SolverInfo,
+    /// Asked for with `third_finger`: where, how and how hard a third finger restores the pair.
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub third_finger: Option<ThirdFingerResponse>,
 }
+
+/// The third-finger analysis as printed: forces relative to the squeeze (the pair's push
+/// towards each other is 1), angles in radians.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ThirdFingerResponse {
+    /// The pure squeeze (no third finger) is inside both cones already.
+    pub squeeze_holds: bool,
+    pub mu: f64,
+    pub external: Option<ExternalWrench>,
+    /// Indices of the candidates at which a third finger works: the range of locations.
+    pub feasible_locations: Vec<usize>,
+    pub candidates: Vec<ThirdFinger>,
+    pub conventions: &'static str,
+}
+
+/// An external planar wrench as printed.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ExternalWrench {
+    pub force: [f64; 2],
+    pub torque: f64,
+}
+
+const THIRD_CONVENTIONS: &str = "forces in units of the squeeze s = (f1 . u - f2 . u) / 2 = 1, u from contact 0 to contact 1; direction_range: absolute angles of f3 (rad, from +x, counter-clockwise); direction_from_normal: the same from the candidate's inward normal; magnitude_min/max: least and greatest |f3| (max null when unbounded); region: the vertices of the polygon of working f3, counter-clockwise";
 
 const EDGE_FORMULA: &str = "f_j = n + mu (cos(2 pi j / m) t1 + sin(2 pi j / m) t2), j = 0..m-1";
 const PLANAR_EDGES: &str = "n - mu t and n + mu t, t = n rotated by +90 degrees (exact)";
@@ -461,7 +614,66 @@ fn respond(
             tolerance: stable(report.solver.tolerance),
             ..report.solver
         },
+        third_finger: None,
     }
+}
+
+fn third_finger_response(
+    contacts: &[PlanarContact],
+    mu: f64,
+    req: &ThirdFingerRequest,
+) -> Result<Option<ThirdFingerResponse>, InputError> {
+    let [a, b] = contacts else {
+        return Ok(None);
+    };
+    let r = third_finger(a, b, mu, &req.candidates, req.mu, req.external).map_err(|e| match e {
+        MechanicsError::Contact {
+            index,
+            field,
+            message,
+        } if field.starts_with("candidate") => err(
+            format!(
+                "third_finger.candidates[{index}].{}",
+                field.trim_start_matches("candidate ")
+            ),
+            message,
+        ),
+        MechanicsError::Parameter {
+            field: "mu3",
+            message,
+        } => err("third_finger.mu", message),
+        MechanicsError::Parameter {
+            field: "external",
+            message,
+        } => err("third_finger.external", message),
+        other => from_mechanics(other),
+    })?;
+    let two = |v: [f64; 2]| [stable(v[0]), stable(v[1])];
+    let candidates = r
+        .candidates
+        .into_iter()
+        .map(|c| ThirdFinger {
+            point: two(c.point),
+            normal: two(c.normal),
+            direction_range: c.direction_range.map(two),
+            direction_from_normal: c.direction_from_normal.map(two),
+            magnitude_min: c.magnitude_min.map(stable),
+            magnitude_max: c.magnitude_max.map(stable),
+            region: c.region.into_iter().map(two).collect(),
+            ..c
+        })
+        .collect();
+    Ok(Some(ThirdFingerResponse {
+        squeeze_holds: r.squeeze_holds,
+        mu: stable(req.mu),
+        external: req.external.map(|w| ExternalWrench {
+            force: [stable(w.force.x), stable(w.force.y)],
+            torque: stable(w.torque),
+        }),
+        feasible_locations: r.feasible_locations,
+        candidates,
+        conventions: THIRD_CONVENTIONS,
+    }))
 }
 
 /// Evaluates one parsed grasp.
@@ -524,7 +736,11 @@ pub fn evaluate(req: &GraspRequest) -> Result<QualityResponse, InputError> {
             };
             Ok(respond(report, conventions, infos, nguyen))
         }
-        GraspRequest::Planar { contacts, params } => {
+        GraspRequest::Planar {
+            contacts,
+            params,
+            third_finger: third,
+        } => {
             check_planar_params(params).map_err(from_mechanics)?;
             let frames = contacts
                 .iter()
@@ -567,7 +783,11 @@ pub fn evaluate(req: &GraspRequest) -> Result<QualityResponse, InputError> {
                 epsilon_l1: EPS_L1,
                 epsilon_linf: EPS_LINF,
             };
-            Ok(respond(report, conventions, infos, nguyen))
+            let mut out = respond(report, conventions, infos, nguyen);
+            if let Some(t) = third {
+                out.third_finger = third_finger_response(contacts, params.mu, t)?;
+            }
+            Ok(out)
         }
     }
 }
