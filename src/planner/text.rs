@@ -8,7 +8,9 @@ use super::result::{Grip, Margins, Phase, Plan, Score, Status};
 use super::two_finger::source_name;
 
 fn mm(v: f64) -> String {
-    format!("{} mm", format_number(v * 1e3, 4))
+    // Below a tenth of a micrometre a length is rounding or sampling noise (and `+ 0.0` clears
+    // the sign of a negative zero).
+    format!("{} mm", format_number(clean(v, 1e-7) * 1e3 + 0.0, 4))
 }
 
 fn n(v: f64) -> String {
@@ -16,7 +18,18 @@ fn n(v: f64) -> String {
 }
 
 fn deg(v: f64) -> String {
-    format!("{} deg", format_number(v.to_degrees(), 4))
+    format!(
+        "{} deg",
+        format_number(clean(v, 1e-9).to_degrees() + 0.0, 4)
+    )
+}
+
+/// "a" or "an" before a word.
+fn article(word: &str) -> &'static str {
+    match word.chars().next() {
+        Some('a' | 'e' | 'i' | 'o' | 'u') => "an",
+        _ => "a",
+    }
 }
 
 /// Rounding noise (below `tiny`) shown as 0.
@@ -51,7 +64,8 @@ impl Default for TextOptions {
 fn grip_lines(s: &mut String, g: &Grip, indent: &str) {
     let _ = writeln!(
         s,
-        "{indent}from a {} (candidate {}), g = {} (world)",
+        "{indent}from {} {} (candidate {}), g = {} (world)",
+        article(source_name(g.source)),
         source_name(g.source),
         g.candidate,
         point_mm(&g.position)

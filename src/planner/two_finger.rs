@@ -243,11 +243,18 @@ fn examine_quality(
     let eps = evaluate::epsilon_l1_of(inp.ctx, &q.cand, q.eval.patch_radius, memory)
         .map_err(|m| (Reason::Degenerate, m))?;
     if eps.is_nan() || eps <= 0.0 {
+        let m = q.eval.nguyen.margin.to_degrees();
+        let line = if m >= 0.05 {
+            format!("{m:.1} deg inside the friction cones")
+        } else if m > -0.05 {
+            "on the edge of the friction cones".to_string()
+        } else {
+            format!("{:.1} deg outside the friction cones", -m)
+        };
         return Err((
             Reason::NoForceClosure,
             format!(
-                "eps_L1 = 0: the squeeze line is {:.1} deg inside the friction cones, but the two contacts cannot resist every wrench",
-                q.eval.nguyen.margin.to_degrees()
+                "eps_L1 = 0: the squeeze line is {line}, but the two contacts cannot resist every wrench"
             ),
         ));
     }
