@@ -162,3 +162,99 @@ fn shipped_files_check_clean_with_builtins() {
     assert_eq!(o.status.code(), Some(0), "{err}");
     assert!(err.contains(" 0 errors"), "{err}");
 }
+
+/// A copy of the shipped knowledge base (rules/, taxonomy/) in a fresh folder.
+fn shipped_copy(tag: &str) -> PathBuf {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("prehensile-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for sub in ["rules", "taxonomy"] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+        for e in std::fs::read_dir(root.join(sub)).unwrap() {
+            let e = e.unwrap();
+            std::fs::copy(e.path(), dir.join(sub).join(e.file_name())).unwrap();
+        }
+    }
+    dir
+}
+
+fn run_in(dir: &Path, args: &[&str]) -> (Option<i32>, String, String) {
+    let o = Command::new(env!("CARGO_BIN_EXE_prehensile"))
+        .current_dir(dir)
+        .args(args)
+        .output()
+        .unwrap();
+    (
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout).into_owned(),
+        String::from_utf8_lossy(&o.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn a_clone_layout_reads_rules_and_taxonomy_only_and_says_when_they_differ() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let cases = root.join("tests/cases").display().to_string();
+    let dir = shipped_copy("layout");
+    // A broken rule file elsewhere in the folder, as the fixtures under tests/data are.
+    std::fs::create_dir_all(dir.join("tests/data")).unwrap();
+    std::fs::write(dir.join("tests/data/broken.rules"), "rule {").unwrap();
+    // Unchanged: no note, with or without --kb .
+    let (code, out, err) = run_in(&dir, &["test", &cases]);
+    assert_eq!(code, Some(0), "{out}{err}");
+    assert!(!err.contains("note:"), "{err}");
+    let (code, out, err) = run_in(&dir, &["test", "--kb", ".", &cases]);
+    assert_eq!(code, Some(0), "{out}{err}");
+    // Edited: the embedded rules still pass, with a note naming the file; --kb . tests the edit.
+    let f = dir.join("rules/function.rules");
+    let text = std::fs::read_to_string(&f).unwrap();
+    assert!(text.contains("suggest cutkosky.tripod cf 0.9"));
+    std::fs::write(
+        &f,
+        text.replace(
+            "suggest cutkosky.tripod cf 0.9",
+            "suggest cutkosky.tripod cf 0.1",
+        ),
+    )
+    .unwrap();
+    let (code, _, err) = run_in(&dir, &["test", &cases]);
+    assert_eq!(code, Some(0), "{err}");
+    assert!(
+        err.contains("note: using the knowledge base built into this binary")
+            && err.contains("rules/function.rules")
+            && err.contains("--kb ."),
+        "{err}"
+    );
+    let (code, out, _) = run_in(&dir, &["test", "--kb", ".", &cases]);
+    assert_eq!(code, Some(1), "{out}");
+    assert!(out.contains("pen for writing"), "{out}");
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[cfg(unix)]
+#[test]
+fn a_folder_of_links_is_a_knowledge_base() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("prehensile-links-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    for sub in ["rules", "taxonomy"] {
+        std::os::unix::fs::symlink(root.join(sub), dir.join(sub)).unwrap();
+    }
+    // A loop must not hang the walk.
+    std::os::unix::fs::symlink(&dir, dir.join("rules_loop")).unwrap();
+    let kb =
+        KnowledgeBase::from_dir(&dir, &registry()).unwrap_or_else(|e| panic!("{}", e.render()));
+    let embedded = KnowledgeBase::embedded(&registry()).unwrap();
+    assert_eq!(kb.files().len(), embedded.files().len());
+    let outside = std::env::temp_dir().join(format!("prehensile-links-kb-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&outside);
+    std::fs::create_dir_all(&outside).unwrap();
+    std::os::unix::fs::symlink(&dir, outside.join("kb")).unwrap();
+    std::os::unix::fs::symlink(outside.join("kb"), outside.join("kb").join("again")).ok();
+    let nested =
+        KnowledgeBase::from_dir(&outside, &registry()).unwrap_or_else(|e| panic!("{}", e.render()));
+    assert_eq!(nested.files().len(), embedded.files().len());
+    let _ = std::fs::remove_dir_all(&dir);
+    let _ = std::fs::remove_dir_all(&outside);
+}

@@ -67,6 +67,17 @@ pub(crate) fn emit_diagnostics(diags: &[Diagnostic], sources: &SourceMap) {
 
 /// Loads the knowledge base for `command`, printing its diagnostics on failure.
 pub(crate) fn load_kb(dir: Option<&Path>, command: &str) -> Result<KnowledgeBase, Outcome> {
+    if dir.is_none()
+        && let Some(changed) = crate::kb::differs_from_embedded(Path::new("."))
+    {
+        // An installed binary in a clone whose rules were edited would test the old ones.
+        let shown: Vec<&str> = changed.iter().take(3).map(String::as_str).collect();
+        eprintln!(
+            "prehensile {command}: note: using the knowledge base built into this binary; ./rules and ./taxonomy differ from it ({}{}): pass --kb . to use them",
+            shown.join(", "),
+            if changed.len() > 3 { ", ..." } else { "" }
+        );
+    }
     match KnowledgeBase::load(dir, &registry()) {
         Ok(kb) => Ok(kb),
         Err(e) => {

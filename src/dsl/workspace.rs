@@ -49,10 +49,11 @@ pub fn is_language_file(path: &Path) -> bool {
 /// skipped; symbolic links to folders are not followed (no loops).
 pub fn collect_files(paths: &[PathBuf]) -> Result<Vec<PathBuf>, WorkspaceError> {
     let mut out = Vec::new();
+    let mut seen = std::collections::BTreeSet::new();
     for p in paths {
         let meta = fs::metadata(p).map_err(|e| io(p, e))?;
         if meta.is_dir() {
-            walk(p, &mut out)?;
+            walk(p, &mut out, &mut seen)?;
         } else {
             out.push(clean(p));
         }
@@ -67,7 +68,18 @@ fn clean(p: &Path) -> PathBuf {
         .map_or_else(|_| p.to_path_buf(), Path::to_path_buf)
 }
 
-fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> Result<(), WorkspaceError> {
+/// Walks `dir`, following symbolic links to folders (a folder of links to rules/ and taxonomy/
+/// is a knowledge base too) but entering each real folder once, so a link loop ends.
+fn walk(
+    dir: &Path,
+    out: &mut Vec<PathBuf>,
+    seen: &mut std::collections::BTreeSet<PathBuf>,
+) -> Result<(), WorkspaceError> {
+    if let Ok(real) = fs::canonicalize(dir)
+        && !seen.insert(real)
+    {
+        return Ok(());
+    }
     let mut entries: Vec<_> = fs::read_dir(dir)
         .map_err(|e| io(dir, e))?
         .filter_map(Result::ok)
@@ -78,11 +90,11 @@ fn walk(dir: &Path, out: &mut Vec<PathBuf>) -> Result<(), WorkspaceError> {
         let name = entry.file_name();
         let name = name.to_string_lossy();
         let Ok(ft) = entry.file_type() else { continue };
-        if ft.is_dir() {
+        if ft.is_dir() || (ft.is_symlink() && path.is_dir()) {
             if name.starts_with('.') || name == "target" {
                 continue;
             }
-            walk(&path, out)?;
+            walk(&path, out, seen)?;
         } else if is_language_file(&path) && (ft.is_file() || path.is_file()) {
             out.push(clean(&path));
         }

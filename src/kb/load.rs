@@ -71,8 +71,21 @@ impl std::error::Error for KbError {}
 
 /// The knowledge-base files under `dir` (`.tax`, `.rules`, `.facts`), named by their path
 /// relative to `dir` with `/` separators, sorted.
+///
+/// A folder laid out as the repository is (a `rules/` or `taxonomy/` folder in it) is read from
+/// those two folders only, so `--kb .` in a clone does not pick up the test fixtures.
 pub fn sources_in_dir(dir: &Path) -> Result<Vec<(String, String)>, String> {
-    let files = collect_files(&[dir.to_path_buf()]).map_err(|e| e.to_string())?;
+    let layout: Vec<PathBuf> = KB_FOLDERS
+        .iter()
+        .map(|f| dir.join(f))
+        .filter(|p| p.is_dir())
+        .collect();
+    let roots = if layout.is_empty() {
+        vec![dir.to_path_buf()]
+    } else {
+        layout
+    };
+    let files = collect_files(&roots).map_err(|e| e.to_string())?;
     let mut out = Vec::new();
     for f in files {
         let is_kb = f
@@ -103,6 +116,31 @@ pub fn sources_in_dir(dir: &Path) -> Result<Vec<(String, String)>, String> {
         ));
     }
     Ok(out)
+}
+
+/// The folders of a knowledge base laid out as the repository is.
+pub const KB_FOLDERS: [&str; 2] = ["rules", "taxonomy"];
+
+/// When `dir` holds a knowledge base laid out as the repository is (`rules/`, `taxonomy/`)
+/// whose files differ from the embedded ones: the names of the files that differ, are missing
+/// or are new. `None` when `dir` has no such folders or they match.
+pub fn differs_from_embedded(dir: &Path) -> Option<Vec<String>> {
+    if !KB_FOLDERS.iter().any(|f| dir.join(f).is_dir()) {
+        return None;
+    }
+    let here = sources_in_dir(dir).ok()?;
+    let built: std::collections::BTreeMap<String, String> =
+        embedded_sources().into_iter().collect();
+    let here: std::collections::BTreeMap<String, String> = here.into_iter().collect();
+    let changed: Vec<String> = built
+        .keys()
+        .chain(here.keys())
+        .collect::<std::collections::BTreeSet<_>>()
+        .into_iter()
+        .filter(|name| built.get(*name) != here.get(*name))
+        .cloned()
+        .collect();
+    (!changed.is_empty()).then_some(changed)
 }
 
 /// The shipped files as (relative path, text), in the embedded order.

@@ -19,7 +19,10 @@ use crate::engine::{CompileEnv, LineIndex, Location, Program, Registry, RuleSour
 use crate::taxonomy::{Taxonomies, TaxonomyBlock};
 
 pub use library::{FrictionEntry, FrictionTable, KindSchema, LibraryEntity, LibraryFact, SlotInfo};
-pub use load::{KB_ERROR, KB_EXTENSIONS, KB_WARNING, KbError, embedded_sources, sources_in_dir};
+pub use load::{
+    KB_ERROR, KB_EXTENSIONS, KB_FOLDERS, KB_WARNING, KbError, differs_from_embedded,
+    embedded_sources, sources_in_dir,
+};
 
 /// One file of the knowledge base, parsed.
 #[derive(Clone, Debug)]
