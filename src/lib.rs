@@ -5,7 +5,7 @@
 //! proves the grip stable with mechanical solvers, and explains the choice.
 //!
 //! The modules form layers; each depends only on those listed before it (see ARCHITECTURE.md):
-//! `units`, `dsl` | `mechanics` | `geometry` | `taxonomy`, `kb`, `engine` | `problem`,
+//! `units`, `dsl` | `mechanics` | `geometry` | `taxonomy`, `engine`, `kb` | `problem`,
 //! `builtins` | `planner` | `report` | `repl`, `cli`.
 
 pub mod units;

@@ -1,5 +1,5 @@
 //! A problem resolved: the object, task, hand and scene of a `.grasp` file or a `case`, with the
-//! object's model and the initial facts the rules see (the slot contract of SLOTS.md).
+//! object's model and the initial facts the rules see (the slot contract declared in rules/schema.facts).
 //!
 //! - Object: a primitive (`shape cylinder(diameter: 32 mm, length: 250 mm)`), a mesh
 //!   (`mesh "mug.obj" scale 1 mm`, relative to the problem file) or facts given directly
@@ -39,9 +39,9 @@ use crate::units::{Dim, Quantity};
 pub use case::{CaseEnv, CaseFile, CaseFileReport, CaseOutcome, Check, run_case, run_case_file};
 pub use file::{LoadFailure, Loaded, load_file, problem_diagnostic};
 
-/// Friction assumed when the table has no entry for the pair (SLOTS.md).
+/// Friction assumed when the table has no entry for the pair (rules/schema.facts).
 pub const DEFAULT_FRICTION: f64 = 0.5;
-/// The planner's safety factor unless a rule sets another (SLOTS.md).
+/// The planner's safety factor unless a rule sets another (rules/schema.facts).
 pub const DEFAULT_SAFETY_FACTOR: f64 = 2.0;
 /// The hand used when a problem names none.
 pub const DEFAULT_HAND: &str = "human";
