@@ -67,4 +67,11 @@ fn unknown_names_exit_2() {
     assert_eq!(taxonomy(&["feix"]).status.code(), Some(2));
     assert_eq!(taxonomy(&["--highlight", "nowhere"]).status.code(), Some(2));
     assert_eq!(taxonomy(&["--format", "svg"]).status.code(), Some(2));
+    // A highlight outside the subtree shown would mark nothing: said, not silently ignored.
+    let o = taxonomy(&["cutkosky.precision_prismatic", "--highlight", "tripod"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(e.contains("not in the subtree shown"), "{e}");
+    let inside = taxonomy(&["cutkosky.precision_prismatic", "--highlight", "thumb_2_finger"]);
+    assert_eq!(inside.status.code(), Some(0));
 }

@@ -61,6 +61,18 @@ pub fn run(args: TaxonomyArgs) -> Outcome {
             }
         },
     };
+    if let (Some(r), Some(h)) = (root, highlight)
+        && !tax.is_ancestor_or_self(r, h)
+    {
+        return super::input_error(
+            "taxonomy",
+            format!(
+                "`{}` is not in the subtree shown (`{}`), so there is nothing to highlight",
+                args.highlight.as_deref().unwrap_or_default(),
+                args.name.as_deref().unwrap_or_default()
+            ),
+        );
+    }
     print!(
         "{}",
         tax.render(args.format, &RenderOptions { root, highlight })
