@@ -126,7 +126,11 @@ fn bad_input_exits_2_with_diagnostics() {
 
     let o = choose(&["tests/data/kb/problems/hammer.grasp", "--hand", "pawl"]);
     assert_eq!(o.status.code(), Some(2));
-    assert!(stderr(&o).contains("unknown hand `pawl`"), "{}", stderr(&o));
+    assert!(
+        stderr(&o).contains("--hand pawl: no such hand in the library; it has: jaw, palm"),
+        "{}",
+        stderr(&o)
+    );
 
     let o = choose(&["tests/data/kb/problems/missing.grasp"]);
     assert_eq!(o.status.code(), Some(2));

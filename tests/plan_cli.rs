@@ -309,3 +309,35 @@ fn json_schema_snapshot() {
         serde_json::to_string_pretty(&part).expect("serialises")
     );
 }
+
+#[test]
+fn a_bad_hand_option_or_output_folder_is_a_usage_error_that_says_which() {
+    let run = |args: &[&str]| {
+        Command::new(env!("CARGO_BIN_EXE_prehensile"))
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .args(args)
+            .output()
+            .expect("the binary runs")
+    };
+    let o = run(&["plan", "examples/mug.grasp", "--hand", "frank"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        e.contains("--hand frank: no such hand") && e.contains("did you mean `franka`?"),
+        "{e}"
+    );
+    assert!(o.stdout.is_empty());
+    for out in [
+        "/nonexistent-prehensile/x.txt",
+        "/nonexistent-prehensile/x.md",
+    ] {
+        let mut args = vec!["plan", "examples/box_wall.grasp", "--output", out];
+        if out.ends_with(".md") {
+            args.extend(["--format", "md"]);
+        }
+        let o = run(&args);
+        assert_eq!(o.status.code(), Some(2), "{out}");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert!(e.contains(&format!("cannot write {out}")), "{e}");
+    }
+}

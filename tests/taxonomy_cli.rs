@@ -72,6 +72,10 @@ fn unknown_names_exit_2() {
     assert_eq!(o.status.code(), Some(2));
     let e = String::from_utf8_lossy(&o.stderr);
     assert!(e.contains("not in the subtree shown"), "{e}");
-    let inside = taxonomy(&["cutkosky.precision_prismatic", "--highlight", "thumb_2_finger"]);
+    let inside = taxonomy(&[
+        "cutkosky.precision_prismatic",
+        "--highlight",
+        "thumb_2_finger",
+    ]);
     assert_eq!(inside.status.code(), Some(0));
 }

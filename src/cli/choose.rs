@@ -108,6 +108,9 @@ pub fn run(args: ChooseArgs) -> Outcome {
         Ok(kb) => kb,
         Err(o) => return o,
     };
+    if let Err(o) = super::check_hand_option(&kb, args.hand.as_deref(), "choose") {
+        return o;
+    }
     let opts = LoadOptions {
         hand: args.hand.clone(),
     };

@@ -96,6 +96,29 @@ pub fn run(command: Command) -> Outcome {
 }
 
 /// Prints a one-line error for a command that could not start, and returns `InputError`.
+/// `--hand NAME` must name a library hand: a usage error, said before any file is read.
+pub(crate) fn check_hand_option(
+    kb: &crate::kb::KnowledgeBase,
+    hand: Option<&str>,
+    command: &str,
+) -> Result<(), Outcome> {
+    let Some(name) = hand else { return Ok(()) };
+    if kb.hand(name).is_some() {
+        return Ok(());
+    }
+    let names: Vec<&str> = kb.hands().keys().map(String::as_str).collect();
+    let hint = crate::engine::text::closest(name, names.iter().copied())
+        .map(|s| format!(" (did you mean `{s}`?)"))
+        .unwrap_or_default();
+    Err(input_error(
+        command,
+        format!(
+            "--hand {name}: no such hand in the library{hint}; it has: {}",
+            names.join(", ")
+        ),
+    ))
+}
+
 pub(crate) fn input_error(command: &str, message: impl std::fmt::Display) -> Outcome {
     eprintln!("prehensile {command}: error: {message}");
     Outcome::InputError

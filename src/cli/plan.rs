@@ -65,7 +65,9 @@ pub struct PlanArgs {
 
 fn write_out(output: Option<&Path>, text: &str) -> Result<(), String> {
     match output {
-        Some(p) => std::fs::write(p, text).map_err(|e| format!("{}: {e}", p.display())),
+        Some(p) => {
+            std::fs::write(p, text).map_err(|e| format!("cannot write {}: {e}", p.display()))
+        }
         None => {
             let mut out = std::io::stdout().lock();
             out.write_all(text.as_bytes())
@@ -80,6 +82,9 @@ pub fn run(args: PlanArgs) -> Outcome {
         Ok(kb) => kb,
         Err(o) => return o,
     };
+    if let Err(o) = super::check_hand_option(&kb, args.hand.as_deref(), "plan") {
+        return o;
+    }
     let opts = LoadOptions {
         hand: args.hand.clone(),
     };

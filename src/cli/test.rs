@@ -45,6 +45,9 @@ pub fn run(args: TestArgs) -> Outcome {
         Ok(kb) => kb,
         Err(o) => return o,
     };
+    if let Err(o) = super::check_hand_option(&kb, args.hand.as_deref(), "test") {
+        return o;
+    }
     let paths = if args.paths.is_empty() {
         vec![PathBuf::from("tests/cases")]
     } else {

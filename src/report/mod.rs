@@ -52,7 +52,7 @@ impl ReportFormat {
 pub enum ReportError {
     #[error("{}: cannot tell the report's format from the extension: use .md or .html", path.display())]
     UnknownFormat { path: PathBuf },
-    #[error("{}: {source}", path.display())]
+    #[error("cannot write {}: {source}", path.display())]
     Io {
         path: PathBuf,
         #[source]
