@@ -431,3 +431,67 @@ fn a_cylinder_laid_down_keeps_its_caps_as_faces() {
     // Across the axis, which now lies along x.
     assert!(g.closing[0].abs() < 1e-6, "closing {:?}", g.closing);
 }
+
+#[test]
+fn a_prism_two_fingers_cannot_hold_gets_a_third_finger_on_its_third_face() {
+    // Equilateral prism on its end, mu 0.5: side faces meet at 60 deg > 2 atan(0.5) = 53.1 deg.
+    let p = plan_of("tests/data/planner/prism_mu05.grasp");
+    assert_eq!(p.status, Status::NoGrasp);
+    assert!(count(&p, Reason::FrictionCone) >= 3);
+    let t = p
+        .third_finger
+        .as_ref()
+        .unwrap_or_else(|| panic!("no third-finger advice: {:?}", p.reason));
+    assert!((t.psi.to_degrees() - 60.0).abs() < 1e-6, "psi {}", t.psi);
+    assert!(
+        (t.needed_mu - (30f64.to_radians()).tan()).abs() < 1e-7,
+        "{}",
+        t.needed_mu
+    );
+    // The plane of the question is horizontal (the faces' normals are), the fingers are on two
+    // side faces at mid height, and the squeeze bisects their normals.
+    assert!(t.plane_normal[2].abs() > 1.0 - 1e-7, "{:?}", t.plane_normal);
+    let r3 = 3f64.sqrt();
+    // The three side faces: y = 0, the face through (50, 0) and (25, 25 r3), the face through
+    // (0, 0) and (25, 25 r3); inward normals and a point of each (m).
+    let faces: [([f64; 2], [f64; 2]); 3] = [
+        ([0.0, 1.0], [0.025, 0.0]),
+        ([-r3 / 2.0, -0.5], [0.05, 0.0]),
+        ([r3 / 2.0, -0.5], [0.0, 0.0]),
+    ];
+    let on = |p: &[f64; 3], f: &([f64; 2], [f64; 2])| {
+        ((p[0] - f.1[0]) * f.0[0] + (p[1] - f.1[1]) * f.0[1]).abs() < 1e-7
+    };
+    let face_of = |p: &[f64; 3]| faces.iter().position(|f| on(p, f));
+    let (a, b) = (face_of(&t.contacts[0]), face_of(&t.contacts[1]));
+    assert!(a.is_some() && b.is_some() && a != b, "{:?}", t.contacts);
+    for c in &t.contacts {
+        assert!((c[2] - 0.04).abs() < 1e-7, "mid height: {c:?}");
+    }
+    // The best third finger is on the remaining face, pushing along its inward normal's cone.
+    let third = face_of(&t.best.point);
+    assert!(third.is_some() && third != a && third != b, "{:?}", t.best);
+    let n = faces[third.unwrap_or(0)].0;
+    // The mesh's coordinates come in single precision.
+    assert!((t.best.normal[0] - n[0]).abs() < 1e-6 && (t.best.normal[1] - n[1]).abs() < 1e-6);
+    let phi = 0.5f64.atan();
+    let [lo, hi] = t.best.direction_from_normal;
+    assert!(
+        -phi - 1e-9 <= lo && lo <= hi && hi <= phi + 1e-9,
+        "{lo} {hi}"
+    );
+    assert!(t.best.magnitude_min > 0.0);
+    assert!(t.feasible >= 1 && t.feasible <= t.candidates);
+    // Where two fingers hold, or where the only third-finger places are on the support, there is
+    // no advice.
+    assert!(
+        plan_of("tests/data/planner/block_1kg.grasp")
+            .third_finger
+            .is_none()
+    );
+    assert!(
+        plan_of("tests/data/planner/corner_mu05.grasp")
+            .third_finger
+            .is_none()
+    );
+}

@@ -505,6 +505,45 @@ fn html_goes_to_the_output_file_and_no_grasp_still_reports() {
             .all(|v| v.gripper.is_empty() && v.cones.is_empty() && !v.object.is_empty())
     );
     assert!(r.answer.contains("but no grip was found"), "{}", r.answer);
+    assert!(!html.contains("A third finger would hold it"), "{html}");
+}
+
+#[test]
+fn a_third_finger_is_reported_where_two_cannot_hold() {
+    let (p, r) = report_of("tests/data/planner/prism_mu05.grasp");
+    let t = p
+        .third_finger
+        .as_ref()
+        .expect("the prism gets third-finger advice");
+    let words = r
+        .plan
+        .as_ref()
+        .and_then(|x| x.rejections.third_finger.clone())
+        .expect("in the report");
+    assert!(words.starts_with("A third finger would hold it"), "{words}");
+    assert!(words.contains("psi = 60 deg"), "{words}");
+    assert!(
+        words.contains(&format!("{} of {} points", t.feasible, t.candidates)),
+        "{words}"
+    );
+    for (format, ext) in [("md", "md"), ("html", "html")] {
+        let d = scratch(&format!("third-{ext}"));
+        let out = d.join(format!("prism.{ext}"));
+        let o = run(&[
+            "plan",
+            "tests/data/planner/prism_mu05.grasp",
+            "--format",
+            format,
+            "--output",
+            out.to_str().unwrap_or(""),
+        ]);
+        assert_eq!(o.status.code(), Some(1), "no grasp: {}", stderr(&o));
+        let text = std::fs::read_to_string(&out).expect("written");
+        assert!(text.contains("A third finger would hold it"), "{ext}");
+        if ext == "html" {
+            parse(&text);
+        }
+    }
 }
 
 #[test]

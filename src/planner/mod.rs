@@ -29,6 +29,7 @@ pub mod realise;
 pub mod result;
 pub mod settings;
 pub mod text;
+pub mod third_finger;
 pub mod triples;
 pub mod two_finger;
 
@@ -172,6 +173,7 @@ pub fn plan_with(
             .zip(placement.as_ref())
             .filter(|_| opts.drawing)
             .map(|(m, p)| drawing::of(m, p, &problem.obstacles)),
+        third_finger: None,
     };
     let Some(choice) = &inf.chosen else {
         plan.reason = Some(
@@ -267,6 +269,7 @@ pub fn plan_with(
     );
     plan.candidates = outcome.counts;
     plan.rejected = tally.summary();
+    plan.third_finger = outcome.third_finger;
     let mut ranked = outcome.ranked.into_iter();
     match ranked.next() {
         Some(best) => {

@@ -64,6 +64,44 @@ pub struct Plan {
     /// What a report draws: silhouettes, support, obstacles and gripper (absent for an object
     /// given by facts only).
     pub drawing: Option<Drawing>,
+    /// When two fingers found no grip because the faces meet beyond the friction limit: where a
+    /// third finger would restore equilibrium (the seed's figures 8-9).
+    pub third_finger: Option<ThirdFingerAdvice>,
+}
+
+/// The seed's third finger for a pair of faces two fingers cannot hold: the planar question in
+/// the plane of the two faces' normals (world frame, m).
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ThirdFingerAdvice {
+    /// The facets of the pair (as in the rejected candidates).
+    pub facets: [usize; 2],
+    /// The angle between the faces (rad) and the friction that would hold them: tan(psi / 2).
+    pub psi: f64,
+    pub needed_mu: f64,
+    /// The plane's normal; the fingers' contacts on the faces' planes; the squeeze direction
+    /// (finger a pushes along it, finger b against it).
+    pub plane_normal: [f64; 3],
+    pub contacts: [[f64; 3]; 2],
+    pub squeeze: [f64; 3],
+    /// Points of the part's cross-section tried, and those where a third push works.
+    pub candidates: usize,
+    pub feasible: usize,
+    /// The working location that needs the least push.
+    pub best: ThirdFingerPush,
+}
+
+/// A third finger's contact and push.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ThirdFingerPush {
+    pub point: [f64; 3],
+    /// Inward normal, in the plane.
+    pub normal: [f64; 3],
+    /// The pushes that work, as angles from the normal within the plane (rad, counter-clockwise
+    /// about `plane_normal`).
+    pub direction_from_normal: [f64; 2],
+    /// Least and greatest push, in units of the squeeze (the greatest is null when unbounded).
+    pub magnitude_min: f64,
+    pub magnitude_max: Option<f64>,
 }
 
 /// The object as the planner saw it.

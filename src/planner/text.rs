@@ -170,6 +170,41 @@ fn margin_lines(s: &mut String, m: &Margins) {
     );
 }
 
+fn third_finger_lines(s: &mut String, t: &super::result::ThirdFingerAdvice) {
+    let _ = writeln!(
+        s,
+        "third finger (the seed's figures 8-9): facets {} and {} meet at psi {}, which needs mu >= {}; a third push holds them",
+        t.facets[0],
+        t.facets[1],
+        deg(t.psi),
+        format_number(t.needed_mu, 3)
+    );
+    let _ = writeln!(
+        s,
+        "  fingers at {} and {}, squeezing along {}; in the plane normal to {}",
+        point_mm(&t.contacts[0]),
+        point_mm(&t.contacts[1]),
+        vec3(&t.squeeze),
+        vec3(&t.plane_normal)
+    );
+    let b = &t.best;
+    let most = b
+        .magnitude_max
+        .map_or_else(|| "any more".to_string(), |m| format_number(m, 3));
+    let _ = writeln!(
+        s,
+        "  best of {} working points (of {} on the cross-section): {} with normal {}, pushing {} to {} from the normal, {} to {} times the squeeze",
+        t.feasible,
+        t.candidates,
+        point_mm(&b.point),
+        vec3(&b.normal),
+        deg(b.direction_from_normal[0]),
+        deg(b.direction_from_normal[1]),
+        format_number(b.magnitude_min, 3),
+        most
+    );
+}
+
 fn score_line(s: &mut String, sc: &Score, indent: &str) {
     let terms: Vec<String> = sc
         .terms
@@ -305,6 +340,9 @@ pub fn render(plan: &Plan, opts: &TextOptions) -> String {
                 r.count, r.reason, r.description, r.example.detail
             );
         }
+    }
+    if let Some(t) = &plan.third_finger {
+        third_finger_lines(&mut s, t);
     }
     let st = &plan.settings;
     let _ = writeln!(

@@ -390,6 +390,7 @@ pub fn search(inp: &Inputs<'_>, tally: &mut Tally) -> Result<Outcome, PlanError>
         phases,
         counts,
         min_facet_area: 0.0,
+        third_finger: None,
     })
 }
 

@@ -18,7 +18,7 @@ use super::rank::{self, Criteria};
 use super::realise::Strategy;
 use super::result::{
     CandidateCounts, Grip, GripContact, Margins, Phase, RejectionExample, Score, SlipMargin,
-    Source, Weights,
+    Source, ThirdFingerAdvice, Weights,
 };
 use super::settings::{APPROACH_CLEARANCE, HandModel};
 
@@ -117,6 +117,8 @@ pub struct Outcome {
     pub phases: Vec<Phase>,
     pub counts: CandidateCounts,
     pub min_facet_area: f64,
+    /// No grip, and a face pair beyond the friction limit: where a third finger would help.
+    pub third_finger: Option<ThirdFingerAdvice>,
 }
 
 /// Everything the search needs.
@@ -591,11 +593,29 @@ pub fn search(
         }
         ranked.push(r);
     }
+    let friction_refused = set
+        .census
+        .rejected
+        .iter()
+        .any(|(r, _)| *r == crate::geometry::PairRejection::FrictionCone);
+    let third_finger = (ranked.is_empty() && friction_refused)
+        .then(|| {
+            super::third_finger::advise_any(
+                inp.model.mesh(),
+                &set.facets,
+                inp.ctx.mu,
+                2.0 * inp.ctx.mu.max(0.0).atan(),
+                support,
+                &world,
+            )
+        })
+        .flatten();
     Ok(Outcome {
         ranked,
         phases: phases_out,
         counts,
         min_facet_area: set.min_facet_area,
+        third_finger,
     })
 }
 

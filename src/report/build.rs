@@ -763,9 +763,34 @@ fn force_angle(plan: &Plan) -> Option<ForceAngle> {
     })
 }
 
+fn third_finger_words(t: &crate::planner::result::ThirdFingerAdvice) -> String {
+    let b = &t.best;
+    let push = match b.magnitude_max {
+        Some(m) => format!("{} to {} times", num(b.magnitude_min), num(m)),
+        None => format!("at least {} times", num(b.magnitude_min)),
+    };
+    format!(
+        "A third finger would hold it (the seed's figures 8-9). Facets {} and {} meet at psi = {}, which two fingers hold only with mu >= {}. With the fingers at {} and {}, a third finger at {} pushing between {} and {} from its normal {}, with {} the squeeze, keeps every force inside its friction cone ({} of {} points of the cross-section work).",
+        t.facets[0],
+        t.facets[1],
+        deg(t.psi),
+        num(t.needed_mu),
+        point_mm(&t.contacts[0]),
+        point_mm(&t.contacts[1]),
+        point_mm(&b.point),
+        deg(b.direction_from_normal[0]),
+        deg(b.direction_from_normal[1]),
+        dir(&b.normal),
+        push,
+        t.feasible,
+        t.candidates
+    )
+}
+
 fn rejections(plan: &Plan) -> Rejections {
     let c = &plan.candidates;
     Rejections {
+        third_finger: plan.third_finger.as_ref().map(third_finger_words),
         total: plan.rejected.total,
         rows: plan
             .rejected

@@ -586,6 +586,9 @@ fn plan_sections(o: &mut String, r: &Report, p: &PlanPart) {
             .collect();
         table(o, &["reason", "count", "meaning", "first example"], &rows);
     }
+    if let Some(t) = &rj.third_finger {
+        let _ = writeln!(o, "<p>{}</p>", esc(t));
+    }
     if !p.alternatives.is_empty() {
         o.push_str("<h3>Alternatives</h3>\n");
         let rows: Vec<Vec<(&str, String)>> = p

@@ -567,6 +567,9 @@ fn plan_sections(
             .collect();
         table(o, &["reason", "count", "meaning", "first example"], &rows);
     }
+    if let Some(t) = &rj.third_finger {
+        let _ = writeln!(o, "{}\n", md(t));
+    }
     if !p.alternatives.is_empty() {
         let _ = writeln!(o, "## Alternatives\n");
         let rows: Vec<Vec<String>> = p

@@ -394,6 +394,9 @@ pub struct RejectionRow {
 pub struct Rejections {
     pub total: usize,
     pub rows: Vec<RejectionRow>,
+    /// Where a third finger would hold faces two fingers cannot (the seed's figures 8-9), in
+    /// words.
+    pub third_finger: Option<String>,
     /// The candidate funnel: `facets`, `face pairs`, ..., `clear`, each with its count.
     pub funnel: Vec<KeyValue>,
 }
