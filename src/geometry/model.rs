@@ -237,6 +237,15 @@ impl ObjectModel {
         }
     }
 
+    /// The same object turned about the world's fixed x (`roll`), then y (`pitch`), then z
+    /// (`yaw`) axes, as URDF's `rpy`, then moved by `at` (radians, metres).
+    pub fn posed(&self, roll: f64, pitch: f64, yaw: f64, at: [f64; 3]) -> ObjectModel {
+        self.transformed(&Isometry3::from_parts(
+            nalgebra::Translation3::new(at[0], at[1], at[2]),
+            nalgebra::UnitQuaternion::from_euler_angles(roll, pitch, yaw),
+        ))
+    }
+
     /// The primitive's axis (its canonical z) where the model now stands.
     pub fn primitive_axis(&self) -> Vector3<f64> {
         self.moved.rotation * Vector3::z()

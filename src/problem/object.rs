@@ -3,8 +3,6 @@
 
 use std::path::PathBuf;
 
-use nalgebra::{Isometry3, Translation3, UnitQuaternion};
-
 use crate::dsl::ast::{EntityDecl, Expr, ExprKind, Span};
 use crate::engine::{InputEntity, Provenance, Value, constant};
 use crate::geometry::{MassSpec, ObjectModel, Primitive};
@@ -125,7 +123,7 @@ fn angle_arg(ctx: &Ctx<'_>, e: &Expr, what: &str) -> Result<f64, ProblemError> {
 /// `rpy(roll: .., pitch: .., yaw: .., at: [x, y, z])`: the object's model turned about the
 /// fixed world axes x (roll), then y (pitch), then z (yaw), as URDF's `rpy` and ROS's
 /// `quaternion_from_euler` do, then moved by `at`. Every argument is optional.
-fn pose(ctx: &Ctx<'_>, e: &Expr) -> Result<Isometry3<f64>, ProblemError> {
+fn pose(ctx: &Ctx<'_>, e: &Expr) -> Result<Pose, ProblemError> {
     let usage =
         "`pose` takes rpy(roll: A, pitch: A, yaw: A, at: [x, y, z]), e.g. `pose rpy(roll: 90 deg)`";
     let ExprKind::Call { func, args } = &e.kind else {
@@ -162,11 +160,14 @@ fn pose(ctx: &Ctx<'_>, e: &Expr) -> Result<Isometry3<f64>, ProblemError> {
             }
         }
     }
-    let [roll, pitch, yaw] = angles;
-    Ok(Isometry3::from_parts(
-        Translation3::new(at[0], at[1], at[2]),
-        UnitQuaternion::from_euler_angles(roll, pitch, yaw),
-    ))
+    Ok(Pose { angles, at })
+}
+
+/// An object's pose as written: roll, pitch, yaw (rad) and where it is moved (m).
+#[derive(Clone, Copy)]
+struct Pose {
+    angles: [f64; 3],
+    at: [f64; 3],
 }
 
 /// The object's entity, its model (for a primitive or a mesh) and the loader's notes.
@@ -194,7 +195,7 @@ pub(super) fn load(
     let mut scale: Option<f64> = None;
     let mut mass: Option<(Quantity, Span)> = None;
     let mut density: Option<(Quantity, Span)> = None;
-    let mut placed: Option<(Isometry3<f64>, Span)> = None;
+    let mut placed: Option<(Pose, Span)> = None;
     for p in body {
         match p.key.name.as_str() {
             "shape" => {
@@ -321,9 +322,10 @@ pub(super) fn load(
         location: ctx.lines.locate(span.start),
         source: Box::new(source),
     })?;
-    if let Some((iso, _)) = placed {
+    if let Some((pose, _)) = placed {
         // Rigid motion: the shape facts (class, extents, mass) stay; where the part stands changes.
-        model = model.transformed(&iso);
+        let [roll, pitch, yaw] = pose.angles;
+        model = model.posed(roll, pitch, yaw, pose.at);
     }
     let facts = model.facts();
     for w in &facts.warnings {
