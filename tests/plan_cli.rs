@@ -341,3 +341,40 @@ fn a_bad_hand_option_or_output_folder_is_a_usage_error_that_says_which() {
         assert!(e.contains(&format!("cannot write {out}")), "{e}");
     }
 }
+
+#[test]
+fn a_bad_pose_is_an_input_error_at_its_span() {
+    let dir = std::env::temp_dir().join(format!("prehensile-pose-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    for (pose, needle) in [
+        (
+            "rpy(at: [2 km, 0 mm, 0 mm])",
+            "more than 1 km from the origin",
+        ),
+        ("rpy(roll: 5 mm)", "must be an angle"),
+        ("3", "`pose` takes rpy("),
+        ("rpy(spin: 3 deg)", "has no parameter `spin`"),
+    ] {
+        let file = dir.join("pose.grasp");
+        std::fs::write(
+            &file,
+            format!(
+                "object o {{ shape box(size: [40 mm, 50 mm, 60 mm])\n  pose {pose}\n  mass 1 kg }}\ntask lift {{ }}\nhand robotiq_2f85\n"
+            ),
+        )
+        .expect("write");
+        let o = Command::new(env!("CARGO_BIN_EXE_prehensile"))
+            .args(["plan"])
+            .arg(&file)
+            .output()
+            .expect("the binary runs");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{pose}: {e}");
+        assert!(
+            e.contains(needle) && e.contains("pose.grasp:2:"),
+            "{pose}: {e}"
+        );
+        assert!(!e.contains("panicked"), "{e}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}

@@ -120,6 +120,9 @@ fn angle_arg(ctx: &Ctx<'_>, e: &Expr, what: &str) -> Result<f64, ProblemError> {
     }
 }
 
+/// The farthest a pose may move an object (m).
+const MAX_POSITION: f64 = 1e3;
+
 /// `rpy(roll: .., pitch: .., yaw: .., at: [x, y, z])`: the object's model turned about the
 /// fixed world axes x (roll), then y (pitch), then z (yaw), as URDF's `rpy` and ROS's
 /// `quaternion_from_euler` do, then moved by `at`. Every argument is optional.
@@ -151,6 +154,13 @@ fn pose(ctx: &Ctx<'_>, e: &Expr) -> Result<Pose, ProblemError> {
                 let v = constant(&a.value, ctx.kb.taxonomies())
                     .map_err(|e| ctx.invalid(e.span, e.message))?;
                 at = super::lengths3(ctx, &v, a.value.span, "at")?;
+                // Beyond this the mesh's coordinates lose the precision grips need.
+                if at.iter().any(|x| x.abs() > MAX_POSITION) {
+                    return Err(ctx.invalid(
+                        a.value.span,
+                        "`at` places the object more than 1 km from the origin",
+                    ));
+                }
             }
             other => {
                 return Err(ctx.invalid(
