@@ -18,9 +18,10 @@ fn n(v: f64) -> String {
 }
 
 fn deg(v: f64) -> String {
+    // Below a microradian an angle is sampling noise (antipodal pairs on a curved surface).
     format!(
         "{} deg",
-        format_number(clean(v, 1e-9).to_degrees() + 0.0, 4)
+        format_number(clean(v, 1e-6).to_degrees() + 0.0, 4)
     )
 }
 
