@@ -7,44 +7,14 @@ use nalgebra::{Isometry3, Point3, Translation3, UnitQuaternion, Vector3};
 use prehensile::geometry::*;
 use proptest::prelude::*;
 
+#[path = "support/grid_box.rs"]
+mod generated;
+use generated::grid_box;
+
 const DEG: f64 = PI / 180.0;
 
 fn data(name: &str) -> String {
     format!("{}/tests/data/meshes/{name}", env!("CARGO_MANIFEST_DIR"))
-}
-
-/// A box mesh whose faces are n x n grids of quads, each quad split along a diagonal.
-fn grid_box(size: [f64; 3], n: usize) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
-    let mut v = Vec::new();
-    let mut t = Vec::new();
-    let h = size.map(|s| s / 2.0);
-    for k in 0..3 {
-        for s in [-1.0f64, 1.0] {
-            let (u, w) = if s > 0.0 {
-                ((k + 1) % 3, (k + 2) % 3)
-            } else {
-                ((k + 2) % 3, (k + 1) % 3)
-            };
-            let base = v.len() as u32;
-            for i in 0..=n {
-                for j in 0..=n {
-                    let mut p = [0.0; 3];
-                    p[k] = s * h[k];
-                    p[u] = -h[u] + size[u] * i as f64 / n as f64;
-                    p[w] = -h[w] + size[w] * j as f64 / n as f64;
-                    v.push(Point3::new(p[0], p[1], p[2]));
-                }
-            }
-            let idx = |i: usize, j: usize| base + (i * (n + 1) + j) as u32;
-            for i in 0..n {
-                for j in 0..n {
-                    t.push([idx(i, j), idx(i + 1, j), idx(i + 1, j + 1)]);
-                    t.push([idx(i, j), idx(i + 1, j + 1), idx(i, j + 1)]);
-                }
-            }
-        }
-    }
-    (v, t)
 }
 
 fn box_model(size: [f64; 3]) -> ObjectModel {
