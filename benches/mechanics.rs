@@ -1,5 +1,5 @@
 //! Criterion benchmarks of the mechanics solvers, per grasp: epsilon (L1, L-infinity), force
-//! closure and the full quality report for 4 contacts x 8 edges, and force distribution (the
+//! closure and the full quality report for 4 contacts x 8 edges, epsilon for the six-contact cube, and force distribution (the
 //! SOCP and Kumar & Waldron's fast method) for three fingers.
 //!
 //! Run with `cargo bench --bench mechanics`; the medians are the per-grasp costs.
@@ -50,6 +50,19 @@ fn irregular() -> WrenchSet<6> {
     primitive_wrenches(&c, &QualityParams::default()).expect("valid grasp")
 }
 
+/// Six contacts at the face centres of the cube [-1, 1]^3 (the CLI's example grasp): highly
+/// symmetric, so the L-infinity set has many tied facets near the nearest one.
+fn cube_faces() -> WrenchSet<6> {
+    let c: Vec<Contact> = (0..6)
+        .map(|i| {
+            let mut p = Vector3::zeros();
+            p[i / 2] = if i % 2 == 0 { 1.0 } else { -1.0 };
+            Contact::new(Point3::from(p), -p)
+        })
+        .collect();
+    primitive_wrenches(&c, &QualityParams::default()).expect("valid grasp")
+}
+
 fn three_fingers() -> DistributionProblem {
     let contacts = (0..3)
         .map(|i| {
@@ -91,6 +104,13 @@ fn quality(c: &mut Criterion) {
             b.iter(|| analyse(black_box(&set)))
         });
     }
+    let cube = cube_faces();
+    c.bench_function("epsilon_l1/6x8/cube_faces", |b| {
+        b.iter(|| epsilon(black_box(&cube), Norm::L1))
+    });
+    c.bench_function("epsilon_linf/6x8/cube_faces", |b| {
+        b.iter(|| epsilon(black_box(&cube), Norm::LInf))
+    });
 }
 
 fn distribution(c: &mut Criterion) {
