@@ -24,6 +24,7 @@
 //! bodies here are polytopes with finitely many vertices; iteration and facet caps end any
 //! pathological run with [`EpaOutcome::Failed`].
 
+use std::cmp::Reverse;
 use std::collections::BinaryHeap;
 
 use nalgebra::{SMatrix, SVector};
@@ -124,36 +125,39 @@ impl<const D: usize> Facet<D> {
     }
 }
 
-/// A heap entry: the least distance on top.
-#[derive(Clone, Copy, Debug)]
-struct Entry {
-    dist: f64,
-    id: Id,
-    generation: u32,
+/// A heap entry packed into one integer so that comparisons are single instructions: the
+/// order-preserving bits of the distance, then the slot (ties break on it, for determinism),
+/// then the slot's generation. Wrapped in `Reverse`: the least distance is on top.
+type Entry = Reverse<u128>;
+
+/// `x`'s bits as an unsigned integer whose order is `f64::total_cmp`'s.
+fn ordered_bits(x: f64) -> u64 {
+    let b = x.to_bits();
+    if b >> 63 == 1 { !b } else { b | (1 << 63) }
 }
 
-impl PartialEq for Entry {
-    fn eq(&self, o: &Self) -> bool {
-        self.cmp(o) == std::cmp::Ordering::Equal
-    }
+fn entry(dist: f64, id: Id, generation: u32) -> Entry {
+    Reverse(
+        (u128::from(ordered_bits(dist)) << 64) | (u128::from(id) << 32) | u128::from(generation),
+    )
 }
-impl Eq for Entry {}
-impl PartialOrd for Entry {
-    fn partial_cmp(&self, o: &Self) -> Option<std::cmp::Ordering> {
-        Some(self.cmp(o))
-    }
-}
-impl Ord for Entry {
-    fn cmp(&self, o: &Self) -> std::cmp::Ordering {
-        // Reversed: BinaryHeap is a max-heap. Ties break on the slot, for determinism.
-        o.dist
-            .total_cmp(&self.dist)
-            .then_with(|| o.id.cmp(&self.id))
-    }
+
+/// `(distance, slot, generation)` of an entry.
+fn unpack(e: &Entry) -> (f64, Id, u32) {
+    let k = e.0;
+    let bits = (k >> 64) as u64;
+    let dist = if bits >> 63 == 1 {
+        f64::from_bits(bits & !(1 << 63))
+    } else {
+        f64::from_bits(!bits)
+    };
+    (dist, (k >> 32) as u32, k as u32)
 }
 
 struct Polytope<const D: usize> {
     verts: Vec<SVector<f64, D>>,
+    /// `(mix(i), mix2(i))` of each vertex id, computed once: ridge hashes combine them.
+    keys: Vec<(u64, u64)>,
     facets: Vec<Facet<D>>,
     free: Vec<Id>,
     /// Candidates for the nearest facet. A facet farther than the best upper bound `upper` can
@@ -161,6 +165,8 @@ struct Polytope<const D: usize> {
     /// not queued.
     heap: BinaryHeap<Entry>,
     upper: f64,
+    /// Facets up to `upper + slack` are queued: rounding must not drop the nearest one.
+    slack: f64,
     centre: SVector<f64, D>,
     stamp: u32,
     // Scratch buffers reused across steps.
@@ -208,7 +214,7 @@ pub fn expand<const D: usize, S: Support<D>>(
     let tol_vis = settings.visibility_tol * scale;
     let tol_conv = settings.convergence_tol * scale;
     let tol_in = settings.closure_tol * scale;
-    let Some(start) = initial_simplex(body, tol_in) else {
+    let Some((start, seed)) = initial_simplex(body, tol_in) else {
         return EpaOutcome::Degenerate { iterations: 0 };
     };
     let Some(mut poly) = Polytope::simplex(start) else {
@@ -219,6 +225,15 @@ pub fn expand<const D: usize, S: Support<D>>(
             iterations: 0,
         };
     };
+    // Every support value in a unit direction bounds epsilon from above, and a facet farther
+    // than that (plus the tolerance, against rounding) can never be the nearest: it is not
+    // queued (the start's facets are queued regardless). A seed that already separates the
+    // origin is not used: the main loop finds its own separating direction, as it would
+    // without the seed.
+    if seed > tol_in {
+        poly.upper = seed;
+    }
+    poly.slack = tol_conv;
     let mut iterations = 0;
     loop {
         let Some((fi, d, u)) = poly.nearest() else {
@@ -298,16 +313,19 @@ fn unit<const D: usize>(k: usize) -> SVector<f64, D> {
     e
 }
 
-/// `D + 1` support points spanning the body, or `None` if it is flat within `tol`.
+/// `D + 1` support points spanning the body and the least support value met (all in unit
+/// directions, so it bounds epsilon from above), or `None` if the body is flat within `tol`.
 fn initial_simplex<const D: usize, S: Support<D>>(
     body: &S,
     tol: f64,
-) -> Option<Vec<SVector<f64, D>>> {
+) -> Option<(Vec<SVector<f64, D>>, f64)> {
+    let mut seed = f64::INFINITY;
     let mut best: Option<(f64, SVector<f64, D>, SVector<f64, D>)> = None;
     for k in 0..D {
         let e = unit::<D>(k);
         let (a, ha) = body.support(&e);
         let (b, hb) = body.support(&-e);
+        seed = seed.min(ha).min(hb);
         let w = ha + hb;
         if best.as_ref().is_none_or(|(bw, _, _)| w > *bw) {
             best = Some((w, b, a));
@@ -334,8 +352,9 @@ fn initial_simplex<const D: usize, S: Support<D>>(
                 continue;
             }
             let c = r / rn;
-            let (sp, _) = body.support(&c);
-            let (sm, _) = body.support(&-c);
+            let (sp, hp) = body.support(&c);
+            let (sm, hm) = body.support(&-c);
+            seed = seed.min(hp).min(hm);
             let dp = c.dot(&(sp - pts[0])).abs();
             let dm = c.dot(&(sm - pts[0])).abs();
             let (cand, dist) = if dp >= dm { (sp, dp) } else { (sm, dm) };
@@ -359,7 +378,7 @@ fn initial_simplex<const D: usize, S: Support<D>>(
         basis.push(r / rn);
         pts.push(p);
     }
-    Some(pts)
+    Some((pts, seed))
 }
 
 fn facet_from_plane<const D: usize>(
@@ -413,12 +432,15 @@ impl<const D: usize> Polytope<D> {
             .iter()
             .fold(SVector::<f64, D>::zeros(), |acc, v| acc + v)
             / n as f64;
+        let keys = (0..n as Id).map(|i| (mix(i), mix2(i))).collect();
         let mut poly = Polytope {
             verts,
+            keys,
             facets: Vec::with_capacity(256),
             free: Vec::new(),
             heap: BinaryHeap::with_capacity(256),
             upper: f64::INFINITY,
+            slack: 0.0,
             centre,
             stamp: 0,
             stack: Vec::new(),
@@ -448,9 +470,10 @@ impl<const D: usize> Polytope<D> {
     /// The live facet whose plane is nearest the origin: id, signed distance, unit normal.
     fn nearest(&mut self) -> Option<(usize, f64, SVector<f64, D>)> {
         while let Some(top) = self.heap.peek() {
-            match self.facets.get(top.id as usize) {
-                Some(f) if f.alive && f.generation == top.generation => {
-                    return Some((top.id as usize, top.dist, f.normal()));
+            let (dist, id, generation) = unpack(top);
+            match self.facets.get(id as usize) {
+                Some(f) if f.alive && f.generation == generation => {
+                    return Some((id as usize, dist, f.normal()));
                 }
                 _ => {
                     self.heap.pop();
@@ -473,12 +496,8 @@ impl<const D: usize> Polytope<D> {
                 (self.facets.len() - 1) as Id
             }
         };
-        if f.dist <= self.upper {
-            self.heap.push(Entry {
-                dist: f.dist,
-                id,
-                generation: f.generation,
-            });
+        if f.dist <= self.upper + self.slack {
+            self.heap.push(entry(f.dist, id, f.generation));
         }
         id
     }
@@ -501,6 +520,7 @@ impl<const D: usize> Polytope<D> {
     ) -> Result<(), &'static str> {
         let pi = self.verts.len() as Id;
         self.verts.push(p);
+        self.keys.push((mix(pi), mix2(pi)));
         let pc = p - self.centre;
         self.stamp = self.stamp.wrapping_add(1);
         if self.stamp == 0 {
@@ -613,12 +633,15 @@ impl<const D: usize> Polytope<D> {
         fo.nb[slot] = id;
         // Sub-ridges through the new vertex (drop one ridge vertex): hashed by XOR, so each is
         // the ridge's hash with one vertex mixed out.
-        let (h1, h2) = v.iter().take(pos).fold((0u64, 0u64), |(a, b), &x| {
-            (a ^ mix(x), b.wrapping_add(mix2(x)))
+        let mut ks = [(0u64, 0u64); D];
+        for (k, &x) in ks.iter_mut().zip(v.iter().take(pos)) {
+            *k = *self.keys.get(x as usize).ok_or(BROKEN)?;
+        }
+        let (h1, h2) = ks.iter().take(pos).fold((0u64, 0u64), |(a, b), &(k1, k2)| {
+            (a ^ k1, b.wrapping_add(k2))
         });
-        for (j, &x) in v.iter().take(pos).enumerate() {
-            self.ridges
-                .push((h1 ^ mix(x), h2.wrapping_sub(mix2(x)), id, j));
+        for (j, &(k1, k2)) in ks.iter().take(pos).enumerate() {
+            self.ridges.push((h1 ^ k1, h2.wrapping_sub(k2), id, j));
         }
         Ok(())
     }
