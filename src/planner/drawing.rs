@@ -7,6 +7,10 @@
 //! 16k-triangle mesh gives a few hundred points per view, not its triangles.
 
 use geo::{Area, Coord, LineString, MultiPolygon, Polygon, Simplify};
+use i_overlay::core::fill_rule::FillRule;
+use i_overlay::core::overlay_rule::OverlayRule;
+use i_overlay::core::solver::Solver;
+use i_overlay::float::overlay::{FloatOverlay, OverlayOptions};
 use nalgebra::Point3;
 
 use crate::geometry::{GripPose, ObjectModel, ParallelJaw};
@@ -115,45 +119,12 @@ fn outline(
     v: usize,
     front_only: bool,
 ) -> Outline {
-    let at = |i: u32| {
-        points.get(i as usize).map(|p| Coord {
-            x: p.get(u).copied().unwrap_or(0.0),
-            y: p.get(v).copied().unwrap_or(0.0),
-        })
-    };
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in points {
-        let (x, y) = (
-            p.get(u).copied().unwrap_or(0.0),
-            p.get(v).copied().unwrap_or(0.0),
-        );
-        lo = [lo[0].min(x), lo[1].min(y)];
-        hi = [hi[0].max(x), hi[1].max(y)];
-    }
-    let size = (hi[0] - lo[0]).max(hi[1] - lo[1]);
-    if !(size.is_finite() && size > 0.0) {
+    let Some(view) = View::new(points, triangles, u, v, front_only) else {
         return Outline { rings: Vec::new() };
-    }
-    let view_area = size * size;
-    let polygons: Vec<Polygon<f64>> = triangles
-        .iter()
-        .filter_map(|t| {
-            let (a, b, c) = (at(t[0])?, at(t[1])?, at(t[2])?);
-            let cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-            if cross.abs() * 0.5 <= MIN_TRIANGLE_AREA * view_area || (front_only && cross < 0.0) {
-                return None;
-            }
-            // The union's fill rule counts windings: every triangle counter-clockwise.
-            let ring = if cross > 0.0 {
-                vec![a, b, c, a]
-            } else {
-                vec![a, c, b, a]
-            };
-            Some(Polygon::new(LineString::new(ring), Vec::new()))
-        })
-        .collect();
-    let union: MultiPolygon<f64> = geo::unary_union(&polygons);
-    let simple = union.simplify(SIMPLIFY * size);
+    };
+    let union = view.union();
+    let view_area = view.size * view.size;
+    let simple = union.simplify(SIMPLIFY * view.size);
     let mut rings = Vec::new();
     for poly in simple.0.iter() {
         if poly.unsigned_area() < MIN_RING_AREA * view_area {
@@ -168,6 +139,198 @@ fn outline(
         }
     }
     Outline { rings }
+}
+
+/// The triangles of one view, projected: every one counter-clockwise, over vertices that share
+/// an index exactly when they project to the same point.
+struct View {
+    /// The projected points, one per distinct projection.
+    points: Vec<Coord<f64>>,
+    /// Triangles over `points`, counter-clockwise.
+    triangles: Vec<[u32; 3]>,
+    /// The view's larger side.
+    size: f64,
+}
+
+impl View {
+    /// `None` when nothing finite and of positive size is seen.
+    fn new(
+        points: &[[f64; 3]],
+        triangles: &[[u32; 3]],
+        u: usize,
+        v: usize,
+        front_only: bool,
+    ) -> Option<View> {
+        // Adding 0.0 turns -0.0 into 0.0, so that the two compare equal below.
+        let projected: Vec<Option<Coord<f64>>> = points
+            .iter()
+            .map(|p| {
+                let c = Coord {
+                    x: p.get(u).copied()? + 0.0,
+                    y: p.get(v).copied()? + 0.0,
+                };
+                (c.x.is_finite() && c.y.is_finite()).then_some(c)
+            })
+            .collect();
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for c in projected.iter().flatten() {
+            lo = [lo[0].min(c.x), lo[1].min(c.y)];
+            hi = [hi[0].max(c.x), hi[1].max(c.y)];
+        }
+        let size = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        if !(size.is_finite() && size > 0.0) {
+            return None;
+        }
+        // One index per distinct projected point, in sorted order (deterministic, no hashing).
+        let mut order: Vec<usize> = (0..projected.len())
+            .filter(|&i| projected.get(i).is_some_and(|c| c.is_some()))
+            .collect();
+        let key = |i: usize| projected.get(i).copied().flatten().unwrap_or_default();
+        order.sort_by(|&a, &b| {
+            let (p, q) = (key(a), key(b));
+            p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y))
+        });
+        let mut id = vec![u32::MAX; projected.len()];
+        let mut distinct: Vec<Coord<f64>> = Vec::new();
+        for &i in &order {
+            let c = key(i);
+            if distinct.last() != Some(&c) {
+                distinct.push(c);
+            }
+            if let Some(slot) = id.get_mut(i) {
+                *slot = (distinct.len() - 1) as u32;
+            }
+        }
+        let at = |i: u32| -> Option<(u32, Coord<f64>)> {
+            let k = *id.get(i as usize)?;
+            Some((k, *distinct.get(k as usize)?))
+        };
+        let min_area = MIN_TRIANGLE_AREA * size * size;
+        let kept = triangles
+            .iter()
+            .filter_map(|t| {
+                let ((ia, a), (ib, b), (ic, c)) = (at(t[0])?, at(t[1])?, at(t[2])?);
+                let cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+                // Seen edge-on (or NaN): adds nothing.
+                let seen = cross.abs() * 0.5 > min_area;
+                if !seen || (front_only && cross < 0.0) {
+                    return None;
+                }
+                Some(if cross > 0.0 {
+                    [ia, ib, ic]
+                } else {
+                    [ia, ic, ib]
+                })
+            })
+            .collect();
+        Some(View {
+            points: distinct,
+            triangles: kept,
+            size,
+        })
+    }
+
+    /// The union of the triangles, exactly (up to the overlay's snapping).
+    ///
+    /// The union is where the triangles' winding number is positive. An edge that two
+    /// triangles run along in opposite directions (neighbours side by side in the view) adds
+    /// nothing to it, so those pairs are cancelled first: what is left is the outline of the
+    /// projection (silhouette edges, the mesh's borders, folds), a few per cent of the edges of a
+    /// fine mesh, and only that goes to the overlay.
+    fn union(&self) -> MultiPolygon<f64> {
+        // Each edge once, from its lower index, with +1 per triangle running it upwards and -1
+        // per triangle running it downwards.
+        let mut edges: Vec<(u32, u32, i32)> = Vec::with_capacity(3 * self.triangles.len());
+        for t in &self.triangles {
+            for (p, q) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                edges.push(if p < q { (p, q, 1) } else { (q, p, -1) });
+            }
+        }
+        edges.sort_unstable();
+        let mut directed: Vec<(u32, u32)> = Vec::new();
+        for group in edges.chunk_by(|a, b| (a.0, a.1) == (b.0, b.1)) {
+            let Some(&(p, q, _)) = group.first() else {
+                continue;
+            };
+            let net: i32 = group.iter().map(|e| e.2).sum();
+            let edge = if net > 0 { (p, q) } else { (q, p) };
+            directed.extend(std::iter::repeat_n(edge, net.unsigned_abs() as usize));
+        }
+        let contours = cycles(directed, self.points.len())
+            .into_iter()
+            .map(|cycle| {
+                cycle
+                    .iter()
+                    .filter_map(|&k| self.points.get(k as usize).map(|c| [c.x, c.y]))
+                    .collect::<Vec<[f64; 2]>>()
+            })
+            .filter(|c| c.len() >= 3)
+            .collect::<Vec<_>>();
+        if contours.is_empty() {
+            return MultiPolygon::new(Vec::new());
+        }
+        let shapes =
+            FloatOverlay::with_subj_custom(&contours, OverlayOptions::ogc(), Solver::default())
+                .overlay(OverlayRule::Subject, FillRule::Positive);
+        MultiPolygon::new(
+            shapes
+                .into_iter()
+                .filter_map(|shape| {
+                    let mut rings = shape.into_iter().map(|path| {
+                        let mut ls = LineString::new(
+                            path.into_iter().map(|[x, y]| Coord { x, y }).collect(),
+                        );
+                        ls.close();
+                        ls
+                    });
+                    let exterior = rings.next()?;
+                    Some(Polygon::new(exterior, rings.collect()))
+                })
+                .collect(),
+        )
+    }
+}
+
+/// Splits directed edges over `n` vertices, with as many edges into every vertex as out of it,
+/// into closed walks (lists of vertices, the first not repeated at the end).
+fn cycles(mut edges: Vec<(u32, u32)>, n: usize) -> Vec<Vec<u32>> {
+    edges.sort_unstable();
+    // Outgoing edges of vertex k are edges[start[k]..start[k + 1]]; next[k] is the first unused.
+    let mut start = vec![0usize; n + 1];
+    for &(p, _) in &edges {
+        if let Some(s) = start.get_mut(p as usize + 1) {
+            *s += 1;
+        }
+    }
+    for k in 0..n {
+        start[k + 1] += start[k];
+    }
+    let mut next: Vec<usize> = start.iter().take(n).copied().collect();
+    let mut out = Vec::new();
+    for s in 0..n {
+        loop {
+            let mut walk = Vec::new();
+            let mut cur = s;
+            // Balanced degrees: a walk from s can only end back at s.
+            while let (Some(&i), Some(&end)) = (next.get(cur), start.get(cur + 1)) {
+                if i >= end {
+                    break;
+                }
+                let Some(&(_, q)) = edges.get(i) else { break };
+                next[cur] += 1;
+                walk.push(cur as u32);
+                cur = q as usize;
+                if cur == s {
+                    break;
+                }
+            }
+            if walk.is_empty() {
+                break;
+            }
+            out.push(walk);
+        }
+    }
+    out
 }
 
 fn ring(ls: &LineString<f64>, hole: bool) -> Ring {
@@ -193,6 +356,163 @@ mod tests {
             })
             .sum::<f64>()
             * 0.5
+    }
+
+    /// The union as it was first computed, one polygon per triangle into the overlay: the
+    /// reference the edge-cancelling union must agree with.
+    fn reference_union(view: &View) -> MultiPolygon<f64> {
+        let polygons: Vec<Polygon<f64>> = view
+            .triangles
+            .iter()
+            .map(|t| {
+                let c = |i: u32| view.points[i as usize];
+                let ring = vec![c(t[0]), c(t[1]), c(t[2]), c(t[0])];
+                Polygon::new(LineString::new(ring), Vec::new())
+            })
+            .collect();
+        geo::unary_union(&polygons)
+    }
+
+    fn holes(m: &MultiPolygon<f64>, min_area: f64) -> usize {
+        m.0.iter()
+            .flat_map(|p| p.interiors())
+            .filter(|h| Polygon::new((*h).clone(), Vec::new()).unsigned_area() >= min_area)
+            .count()
+    }
+
+    fn signed(o: &Outline) -> f64 {
+        o.rings
+            .iter()
+            .map(|r| area(r).abs() * if r.hole { -1.0 } else { 1.0 })
+            .sum()
+    }
+
+    /// Checks one mesh in its three views against the reference union; returns the holes seen.
+    fn agrees_with_the_reference(name: &str, mesh: &Mesh) -> usize {
+        let world: Vec<[f64; 3]> = mesh.vertices().iter().map(|p| [p.x, p.y, p.z]).collect();
+        let closed = mesh.report().watertight && mesh.report().winding_consistent;
+        let mut seen = 0;
+        for (u, v) in [(0, 1), (0, 2), (1, 2)] {
+            let view = View::new(&world, mesh.triangles(), u, v, closed).expect("a view");
+            let (fast, slow) = (view.union(), reference_union(&view));
+            let (a, b) = (fast.unsigned_area(), slow.unsigned_area());
+            assert!(
+                a > 0.0 && (a - b).abs() <= 1e-6 * b,
+                "{name} {u}{v}: {a} vs {b}"
+            );
+            let min = MIN_RING_AREA * view.size * view.size;
+            assert_eq!(holes(&fast, min), holes(&slow, min), "{name} {u}{v}");
+            // The drawn outline: simplified, within the tolerance band of the exact union.
+            let o = outline(&world, mesh.triangles(), u, v, closed);
+            let band = SIMPLIFY * view.size * slow.0.iter().map(perimeter).sum::<f64>();
+            assert!(
+                (signed(&o) - b).abs() <= 0.01 * b + band,
+                "{name} {u}{v}: drawn {} vs {b}",
+                signed(&o)
+            );
+            let drawn_holes = o.rings.iter().filter(|r| r.hole).count();
+            assert_eq!(drawn_holes, holes(&slow, min), "{name} {u}{v}: {o:?}");
+            seen += drawn_holes;
+        }
+        seen
+    }
+
+    fn perimeter(p: &Polygon<f64>) -> f64 {
+        use geo::{Euclidean, line_measures::LengthMeasurable};
+        std::iter::once(p.exterior())
+            .chain(p.interiors())
+            .map(|r| r.length(&Euclidean))
+            .sum()
+    }
+
+    fn mesh_file(path: &std::path::Path) -> Mesh {
+        let (v, t) = crate::geometry::io::read_mesh_file(path).expect("reads the mesh");
+        Mesh::new(v, t).expect("a mesh")
+    }
+
+    #[test]
+    fn the_shipped_meshes_match_the_union_of_their_triangles() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mug = mesh_file(&root.join("examples/meshes/mug.obj"));
+        assert!(
+            agrees_with_the_reference("mug", &mug) >= 1,
+            "the handle's hole"
+        );
+        agrees_with_the_reference(
+            "hammer",
+            &mesh_file(&root.join("examples/meshes/hammer.obj")),
+        );
+        let mut files: Vec<_> = std::fs::read_dir(root.join("tests/data/meshes"))
+            .expect("tests/data/meshes")
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "obj"))
+            .collect();
+        files.sort();
+        assert!(!files.is_empty());
+        for f in &files {
+            agrees_with_the_reference(&f.display().to_string(), &mesh_file(f));
+        }
+        let rotated = ObjectModel::from_primitive(
+            Primitive::Box {
+                size: [0.06, 0.08, 0.15],
+            },
+            MassSpec::Mass(0.4),
+        )
+        .expect("box")
+        .transformed(&nalgebra::Isometry3::rotation(nalgebra::Vector3::new(
+            0.3, -0.5, 0.9,
+        )));
+        agrees_with_the_reference("rotated box", rotated.mesh());
+    }
+
+    #[test]
+    fn the_ycb_cracker_box_matches_the_union_of_its_triangles() {
+        let p = std::path::Path::new("/work/shared/data/meshes/reference/ycb_CrackerBox.obj");
+        if !p.exists() {
+            eprintln!("skipped: {} is absent", p.display());
+            return;
+        }
+        agrees_with_the_reference("cracker box", &mesh_file(p));
+    }
+
+    #[test]
+    fn nothing_finite_draws_nothing() {
+        let nan = [f64::NAN, 0.0, 0.0];
+        let tri = [[0, 1, 2]];
+        for pts in [
+            vec![],
+            vec![nan, nan, nan],
+            vec![[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]],
+            vec![[0.0; 3], [f64::INFINITY, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        ] {
+            assert!(outline(&pts, &tri, 0, 1, false).rings.is_empty(), "{pts:?}");
+        }
+        // A NaN corner drops its triangle only; out-of-range indices likewise.
+        let pts = vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], nan];
+        let o = outline(&pts, &[[0, 1, 2], [0, 1, 3], [0, 9, 2]], 0, 1, false);
+        assert_eq!(o.rings.len(), 1);
+        assert!((signed(&o) - 0.5).abs() < 1e-9, "{o:?}");
+    }
+
+    proptest::proptest! {
+        /// Triangles on a small grid (shared corners, shared and overlapping edges, both
+        /// windings, folds): the edge-cancelling union is the union.
+        #[test]
+        fn any_triangle_soup_has_the_union_of_its_triangles(
+            corners in proptest::collection::vec((0u8..6, 0u8..6), 3..30),
+        ) {
+            let pts: Vec<[f64; 3]> = corners
+                .iter()
+                .map(|&(x, y)| [f64::from(x), f64::from(y), 0.0])
+                .collect();
+            let tris: Vec<[u32; 3]> = (0..pts.len() as u32 / 3)
+                .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+                .collect();
+            if let Some(view) = View::new(&pts, &tris, 0, 1, false) {
+                let (a, b) = (view.union().unsigned_area(), reference_union(&view).unsigned_area());
+                proptest::prop_assert!((a - b).abs() <= 1e-9 * b.max(1.0), "{a} vs {b}");
+            }
+        }
     }
 
     #[test]
