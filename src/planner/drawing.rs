@@ -26,6 +26,13 @@ const MIN_RING_AREA: f64 = 1e-5;
 /// Triangles whose projection is smaller than this fraction of the view's bounding area are
 /// seen edge-on and add nothing to the union.
 const MIN_TRIANGLE_AREA: f64 = 1e-12;
+/// Up to this many outline edges (left once neighbours cancel), the union is computed exactly;
+/// beyond, the edges are the folds of a scanned surface seen nearly edge-on, crossing each other
+/// thousands of times in a band thinner than the tolerance, and the union is rasterised.
+const EXACT_EDGES: usize = 1024;
+/// Rows of the rasterised union per simplification tolerance: the outline moves by at most half
+/// the tolerance, and a view has at most 1000 rows.
+const CELLS_PER_TOLERANCE: f64 = 2.0;
 
 /// The drawing of the object and the scene (no gripper yet: see [`with_gripper`]).
 pub fn of(model: &ObjectModel, placement: &Placement, obstacles: &[ObstacleSpec]) -> Drawing {
@@ -148,6 +155,10 @@ struct View {
     points: Vec<Coord<f64>>,
     /// Triangles over `points`, counter-clockwise.
     triangles: Vec<[u32; 3]>,
+    /// The lower corner of the view's bounds.
+    lo: Coord<f64>,
+    /// The view's extent along each axis.
+    extent: Coord<f64>,
     /// The view's larger side.
     size: f64,
 }
@@ -226,18 +237,41 @@ impl View {
         Some(View {
             points: distinct,
             triangles: kept,
+            lo: Coord { x: lo[0], y: lo[1] },
+            extent: Coord {
+                x: hi[0] - lo[0],
+                y: hi[1] - lo[1],
+            },
             size,
         })
     }
 
+    /// The union of the triangles: exact when its outline is short, else rasterised to a
+    /// fraction of the simplification tolerance.
+    fn union(&self) -> MultiPolygon<f64> {
+        let edges = self.outline_edges();
+        if edges.len() <= EXACT_EDGES {
+            self.overlay(edges)
+        } else {
+            self.rasterised(&edges)
+        }
+    }
+
     /// The union of the triangles, exactly (up to the overlay's snapping).
+    #[cfg(test)]
+    fn exact_union(&self) -> MultiPolygon<f64> {
+        self.overlay(self.outline_edges())
+    }
+
+    /// The edges of the triangles that bound their union, as directed edges between point
+    /// indices (the union on their left).
     ///
     /// The union is where the triangles' winding number is positive. An edge that two
     /// triangles run along in opposite directions (neighbours side by side in the view) adds
-    /// nothing to it, so those pairs are cancelled first: what is left is the outline of the
+    /// nothing to it, so those pairs are cancelled: what is left is the outline of the
     /// projection (silhouette edges, the mesh's borders, folds), a few per cent of the edges of a
-    /// fine mesh, and only that goes to the overlay.
-    fn union(&self) -> MultiPolygon<f64> {
+    /// fine mesh.
+    fn outline_edges(&self) -> Vec<(u32, u32)> {
         // Each edge once, from its lower index, with +1 per triangle running it upwards and -1
         // per triangle running it downwards.
         let mut edges: Vec<(u32, u32, i32)> = Vec::with_capacity(3 * self.triangles.len());
@@ -256,39 +290,200 @@ impl View {
             let edge = if net > 0 { (p, q) } else { (q, p) };
             directed.extend(std::iter::repeat_n(edge, net.unsigned_abs() as usize));
         }
-        let contours = cycles(directed, self.points.len())
-            .into_iter()
-            .map(|cycle| {
-                cycle
-                    .iter()
-                    .filter_map(|&k| self.points.get(k as usize).map(|c| [c.x, c.y]))
-                    .collect::<Vec<[f64; 2]>>()
-            })
-            .filter(|c| c.len() >= 3)
-            .collect::<Vec<_>>();
-        if contours.is_empty() {
-            return MultiPolygon::new(Vec::new());
-        }
-        let shapes =
-            FloatOverlay::with_subj_custom(&contours, OverlayOptions::ogc(), Solver::default())
-                .overlay(OverlayRule::Subject, FillRule::Positive);
-        MultiPolygon::new(
-            shapes
-                .into_iter()
-                .filter_map(|shape| {
-                    let mut rings = shape.into_iter().map(|path| {
-                        let mut ls = LineString::new(
-                            path.into_iter().map(|[x, y]| Coord { x, y }).collect(),
-                        );
-                        ls.close();
-                        ls
-                    });
-                    let exterior = rings.next()?;
-                    Some(Polygon::new(exterior, rings.collect()))
-                })
-                .collect(),
-        )
+        directed
     }
+
+    /// The region of positive winding of `edges` (from [`View::outline_edges`]).
+    fn overlay(&self, edges: Vec<(u32, u32)>) -> MultiPolygon<f64> {
+        positive_region(&self.points, edges)
+    }
+
+    /// The union on rows a fraction of the tolerance high: in each row, the x-range of the union's
+    /// part in it (so that parts thinner than a row stay), read off the outline `edges` alone
+    /// (from [`View::outline_edges`]). The outline moves up or down by less than a row, never
+    /// sideways beyond the triangles.
+    fn rasterised(&self, edges: &[(u32, u32)]) -> MultiPolygon<f64> {
+        let cell = SIMPLIFY * self.size / CELLS_PER_TOLERANCE;
+        // Whole rows from the lower corner; one more when the top falls on a row's edge.
+        let rows = (self.extent.y / cell).floor() as u32 + 1;
+        // A point of the union in a row is either on the row's centre line (as seen from above
+        // or below) or cut off from it by the outline, which then passes through the row at the
+        // same x: the row's part is the union's section at the centre plus the outline's pieces.
+        let mut spans: Vec<(u32, f64, f64)> = Vec::new();
+        let mut crossings: Vec<(u32, f64, i32)> = Vec::new();
+        // y in rows from the lower corner, x as it is.
+        let at = |i: u32| {
+            self.points.get(i as usize).map(|c| Coord {
+                x: c.x,
+                y: (c.y - self.lo.y) / cell,
+            })
+        };
+        let row = |y: f64| (y.max(0.0) as u32).min(rows - 1);
+        for &(from, to) in edges {
+            let (Some(p), Some(q)) = (at(from), at(to)) else {
+                continue;
+            };
+            // The union is on the edge's left: a downward edge is entered from the left.
+            let winding = if q.y > p.y { -1 } else { 1 };
+            // From the lower end, so that every piece of an edge is clipped alike.
+            let (p, q) = if (p.y, p.x) <= (q.y, q.x) {
+                (p, q)
+            } else {
+                (q, p)
+            };
+            let x = |y: f64| p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
+            for j in row(p.y)..=row(q.y) {
+                let (ya, yb, yc) = (f64::from(j), f64::from(j + 1), f64::from(j) + 0.5);
+                let (x0, x1) = if q.y > p.y {
+                    let (x0, x1) = (x(p.y.max(ya)), x(q.y.min(yb)));
+                    (x0.min(x1), x0.max(x1))
+                } else {
+                    (p.x.min(q.x), p.x.max(q.x))
+                };
+                spans.push((j, x0, x1));
+                // Half-open, so that an edge ending on the centre line counts once.
+                if p.y <= yc && yc < q.y {
+                    crossings.push((j, x(yc), winding));
+                }
+            }
+        }
+        crossings.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+        for line in crossings.chunk_by(|a, b| a.0 == b.0) {
+            let (mut winding, mut entered) = (0, 0.0);
+            for &(j, x, w) in line {
+                let before = winding;
+                winding += w;
+                if before <= 0 && winding > 0 {
+                    entered = x;
+                } else if before > 0 && winding <= 0 {
+                    spans.push((j, entered, x));
+                }
+            }
+        }
+        // Spans of a row that touch (up to rounding) are one.
+        spans.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let gap = 1e-9 * self.size;
+        let mut merged: Vec<(u32, f64, f64)> = Vec::with_capacity(spans.len());
+        for &(j, x0, x1) in &spans {
+            match merged.last_mut() {
+                Some(last) if last.0 == j && x0 <= last.2 + gap => last.2 = last.2.max(x1),
+                _ => merged.push((j, x0, x1)),
+            }
+        }
+        // The outline of the rows' rectangles, counter-clockwise: up their right sides, down
+        // their left sides, and along each line between rows where one side only is covered.
+        let mut ends: Vec<((u32, f64), (u32, f64))> = Vec::with_capacity(3 * merged.len());
+        for &(j, x0, x1) in &merged {
+            ends.push(((j, x1), (j + 1, x1)));
+            ends.push(((j + 1, x0), (j, x0)));
+        }
+        let of_row = |j: u32| {
+            let from = merged.partition_point(|s| s.0 < j);
+            let to = merged.partition_point(|s| s.0 <= j);
+            merged.get(from..to).unwrap_or(&[])
+        };
+        let mut lines: Vec<u32> = merged.iter().flat_map(|s| [s.0, s.0 + 1]).collect();
+        lines.dedup();
+        lines.sort_unstable();
+        lines.dedup();
+        let mut xs = Vec::new();
+        for line in lines {
+            let below = line.checked_sub(1).map(of_row).unwrap_or(&[]);
+            for (x0, x1, rightwards) in one_sided(below, of_row(line), &mut xs) {
+                ends.push(if rightwards {
+                    ((line, x0), (line, x1))
+                } else {
+                    ((line, x1), (line, x0))
+                });
+            }
+        }
+        // One index per distinct corner.
+        let order = |p: &(u32, f64), q: &(u32, f64)| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1));
+        let mut corners: Vec<(u32, f64)> = ends.iter().flat_map(|&(p, q)| [p, q]).collect();
+        corners.sort_by(order);
+        corners.dedup_by(|p, q| order(p, q).is_eq());
+        let index = |p: &(u32, f64)| corners.binary_search_by(|c| order(c, p)).ok();
+        let edges: Vec<(u32, u32)> = ends
+            .iter()
+            .filter_map(|(p, q)| Some((index(p)? as u32, index(q)? as u32)))
+            .collect();
+        let points: Vec<Coord<f64>> = corners
+            .iter()
+            .map(|&(j, x)| Coord {
+                x,
+                y: self.lo.y + f64::from(j) * cell,
+            })
+            .collect();
+        positive_region(&points, edges)
+    }
+}
+
+/// Along a line between two rows of merged spans (row, from x, to x): the stretches covered from
+/// one side only, as (from x, to x, covered from above). `xs` is scratch space.
+fn one_sided(
+    below: &[(u32, f64, f64)],
+    above: &[(u32, f64, f64)],
+    xs: &mut Vec<f64>,
+) -> Vec<(f64, f64, bool)> {
+    xs.clear();
+    xs.extend(below.iter().chain(above).flat_map(|&(_, a, b)| [a, b]));
+    xs.sort_by(f64::total_cmp);
+    xs.dedup();
+    // Every span's ends are among the breakpoints, so a span covers all of [a, b] or none of
+    // it; asking for [a, b] whole (not its midpoint) holds when a and b are a float apart.
+    let covers = |spans: &[(u32, f64, f64)], a: f64, b: f64| {
+        let k = spans.partition_point(|s| s.2 < b);
+        spans.get(k).is_some_and(|s| s.1 <= a)
+    };
+    let mut out: Vec<(f64, f64, bool)> = Vec::new();
+    for w in xs.windows(2) {
+        let &[a, b] = w else { continue };
+        let (up, down) = (covers(above, a, b), covers(below, a, b));
+        if up == down {
+            continue;
+        }
+        match out.last_mut() {
+            Some(last) if last.1 == a && last.2 == up => last.1 = b,
+            _ => out.push((a, b, up)),
+        }
+    }
+    out
+}
+
+/// The region where closed `edges` between `points` (as many edges into each point as out
+/// of it) wind positively.
+fn positive_region(points: &[Coord<f64>], edges: Vec<(u32, u32)>) -> MultiPolygon<f64> {
+    let contours = cycles(edges, points.len())
+        .into_iter()
+        .map(|cycle| {
+            cycle
+                .iter()
+                .filter_map(|&k| points.get(k as usize).map(|c| [c.x, c.y]))
+                .collect::<Vec<[f64; 2]>>()
+        })
+        .filter(|c| c.len() >= 3)
+        .collect::<Vec<_>>();
+    if contours.is_empty() {
+        return MultiPolygon::new(Vec::new());
+    }
+    let shapes =
+        FloatOverlay::with_subj_custom(&contours, OverlayOptions::ogc(), Solver::default())
+            .overlay(OverlayRule::Subject, FillRule::Positive);
+    MultiPolygon::new(
+        shapes
+            .into_iter()
+            .filter_map(|shape| {
+                let mut rings = shape.into_iter().map(|path| {
+                    let mut ls =
+                        LineString::new(path.into_iter().map(|[x, y]| Coord { x, y }).collect());
+                    ls.close();
+                    ls
+                });
+                let exterior = rings.next()?;
+                Some(Polygon::new(exterior, rings.collect()))
+            })
+            .collect(),
+    )
 }
 
 /// Splits directed edges over `n` vertices, with as many edges into every vertex as out of it,
@@ -394,17 +589,25 @@ mod tests {
         let mut seen = 0;
         for (u, v) in [(0, 1), (0, 2), (1, 2)] {
             let view = View::new(&world, mesh.triangles(), u, v, closed).expect("a view");
-            let (fast, slow) = (view.union(), reference_union(&view));
-            let (a, b) = (fast.unsigned_area(), slow.unsigned_area());
+            let (exact, slow) = (view.exact_union(), reference_union(&view));
+            let (a, b) = (exact.unsigned_area(), slow.unsigned_area());
             assert!(
                 a > 0.0 && (a - b).abs() <= 1e-6 * b,
                 "{name} {u}{v}: {a} vs {b}"
             );
             let min = MIN_RING_AREA * view.size * view.size;
-            assert_eq!(holes(&fast, min), holes(&slow, min), "{name} {u}{v}");
+            assert_eq!(holes(&exact, min), holes(&slow, min), "{name} {u}{v}");
+            // Rasterised, the union grows by less than the tolerance and keeps its holes.
+            let band = SIMPLIFY * view.size * slow.0.iter().map(perimeter).sum::<f64>();
+            let raster = view.rasterised(&view.outline_edges());
+            let r = raster.unsigned_area();
+            assert!(
+                r >= 0.99 * b && r <= 1.01 * b + band,
+                "{name} {u}{v}: rasterised {r} vs {b} (band {band})"
+            );
+            assert_eq!(holes(&raster, min), holes(&slow, min), "{name} {u}{v}");
             // The drawn outline: simplified, within the tolerance band of the exact union.
             let o = outline(&world, mesh.triangles(), u, v, closed);
-            let band = SIMPLIFY * view.size * slow.0.iter().map(perimeter).sum::<f64>();
             assert!(
                 (signed(&o) - b).abs() <= 0.01 * b + band,
                 "{name} {u}{v}: drawn {} vs {b}",
@@ -509,8 +712,13 @@ mod tests {
                 .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
                 .collect();
             if let Some(view) = View::new(&pts, &tris, 0, 1, false) {
-                let (a, b) = (view.union().unsigned_area(), reference_union(&view).unsigned_area());
+                let (a, b) = (view.exact_union().unsigned_area(), reference_union(&view).unsigned_area());
                 proptest::prop_assert!((a - b).abs() <= 1e-9 * b.max(1.0), "{a} vs {b}");
+                // Rasterised: never smaller, larger by less than half the tolerance all round.
+                let reference = reference_union(&view);
+                let band = 0.5 * SIMPLIFY * view.size * reference.0.iter().map(perimeter).sum::<f64>();
+                let r = view.rasterised(&view.outline_edges()).unsigned_area();
+                proptest::prop_assert!(r >= b - 1e-9 && r <= b + band + 1e-9, "{r} vs {b} (band {band})");
             }
         }
     }
