@@ -6,11 +6,8 @@
 //! simplified (Ramer-Douglas-Peucker) to a tolerance of a fraction of the view's size: a
 //! 16k-triangle mesh gives a few hundred points per view, not its triangles.
 
+use geo::winding_order::{Winding, WindingOrder};
 use geo::{Area, Coord, LineString, MultiPolygon, Polygon, Simplify};
-use i_overlay::core::fill_rule::FillRule;
-use i_overlay::core::overlay_rule::OverlayRule;
-use i_overlay::core::solver::Solver;
-use i_overlay::float::overlay::{FloatOverlay, OverlayOptions};
 use nalgebra::Point3;
 
 use crate::geometry::{GripPose, ObjectModel, ParallelJaw};
@@ -453,37 +450,28 @@ fn one_sided(
 /// The region where closed `edges` between `points` (as many edges into each point as out
 /// of it) wind positively.
 fn positive_region(points: &[Coord<f64>], edges: Vec<(u32, u32)>) -> MultiPolygon<f64> {
-    let contours = cycles(edges, points.len())
+    let mut rings: Vec<Polygon<f64>> = cycles(edges, points.len())
         .into_iter()
+        .filter(|cycle| cycle.len() >= 3)
         .map(|cycle| {
-            cycle
+            let ring = cycle
                 .iter()
-                .filter_map(|&k| points.get(k as usize).map(|c| [c.x, c.y]))
-                .collect::<Vec<[f64; 2]>>()
+                .filter_map(|&k| points.get(k as usize).copied())
+                .collect();
+            Polygon::new(LineString::new(ring), Vec::new())
         })
-        .filter(|c| c.len() >= 3)
-        .collect::<Vec<_>>();
-    if contours.is_empty() {
+        .collect();
+    // geo's union counts windings in the direction of the first ring that has one: a
+    // counter-clockwise ring first makes it keep where the winding is positive, with every
+    // other ring, of either direction, adding its own.
+    let Some(first) = rings
+        .iter()
+        .position(|p| p.exterior().winding_order() == Some(WindingOrder::CounterClockwise))
+    else {
         return MultiPolygon::new(Vec::new());
-    }
-    let shapes =
-        FloatOverlay::with_subj_custom(&contours, OverlayOptions::ogc(), Solver::default())
-            .overlay(OverlayRule::Subject, FillRule::Positive);
-    MultiPolygon::new(
-        shapes
-            .into_iter()
-            .filter_map(|shape| {
-                let mut rings = shape.into_iter().map(|path| {
-                    let mut ls =
-                        LineString::new(path.into_iter().map(|[x, y]| Coord { x, y }).collect());
-                    ls.close();
-                    ls
-                });
-                let exterior = rings.next()?;
-                Some(Polygon::new(exterior, rings.collect()))
-            })
-            .collect(),
-    )
+    };
+    rings.swap(0, first);
+    geo::unary_union(&rings)
 }
 
 /// Splits directed edges over `n` vertices, with as many edges into every vertex as out of it,
