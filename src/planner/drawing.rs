@@ -6,6 +6,7 @@
 //! simplified (Ramer-Douglas-Peucker) to a tolerance of a fraction of the view's size: a
 //! 16k-triangle mesh gives a few hundred points per view, not its triangles.
 
+use geo::winding_order::{Winding, WindingOrder};
 use geo::{Area, Coord, LineString, MultiPolygon, Polygon, Simplify};
 use nalgebra::Point3;
 
@@ -22,6 +23,13 @@ const MIN_RING_AREA: f64 = 1e-5;
 /// Triangles whose projection is smaller than this fraction of the view's bounding area are
 /// seen edge-on and add nothing to the union.
 const MIN_TRIANGLE_AREA: f64 = 1e-12;
+/// Up to this many outline edges (left once neighbours cancel), the union is computed exactly;
+/// beyond, the edges are the folds of a scanned surface seen nearly edge-on, crossing each other
+/// thousands of times in a band thinner than the tolerance, and the union is rasterised.
+const EXACT_EDGES: usize = 1024;
+/// Rows of the rasterised union per simplification tolerance: the outline moves by at most half
+/// the tolerance, and a view has at most 1000 rows.
+const CELLS_PER_TOLERANCE: f64 = 2.0;
 
 /// The drawing of the object and the scene (no gripper yet: see [`with_gripper`]).
 pub fn of(model: &ObjectModel, placement: &Placement, obstacles: &[ObstacleSpec]) -> Drawing {
@@ -115,45 +123,12 @@ fn outline(
     v: usize,
     front_only: bool,
 ) -> Outline {
-    let at = |i: u32| {
-        points.get(i as usize).map(|p| Coord {
-            x: p.get(u).copied().unwrap_or(0.0),
-            y: p.get(v).copied().unwrap_or(0.0),
-        })
-    };
-    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
-    for p in points {
-        let (x, y) = (
-            p.get(u).copied().unwrap_or(0.0),
-            p.get(v).copied().unwrap_or(0.0),
-        );
-        lo = [lo[0].min(x), lo[1].min(y)];
-        hi = [hi[0].max(x), hi[1].max(y)];
-    }
-    let size = (hi[0] - lo[0]).max(hi[1] - lo[1]);
-    if !(size.is_finite() && size > 0.0) {
+    let Some(view) = View::new(points, triangles, u, v, front_only) else {
         return Outline { rings: Vec::new() };
-    }
-    let view_area = size * size;
-    let polygons: Vec<Polygon<f64>> = triangles
-        .iter()
-        .filter_map(|t| {
-            let (a, b, c) = (at(t[0])?, at(t[1])?, at(t[2])?);
-            let cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-            if cross.abs() * 0.5 <= MIN_TRIANGLE_AREA * view_area || (front_only && cross < 0.0) {
-                return None;
-            }
-            // The union's fill rule counts windings: every triangle counter-clockwise.
-            let ring = if cross > 0.0 {
-                vec![a, b, c, a]
-            } else {
-                vec![a, c, b, a]
-            };
-            Some(Polygon::new(LineString::new(ring), Vec::new()))
-        })
-        .collect();
-    let union: MultiPolygon<f64> = geo::unary_union(&polygons);
-    let simple = union.simplify(SIMPLIFY * size);
+    };
+    let union = view.union();
+    let view_area = view.size * view.size;
+    let simple = union.simplify(SIMPLIFY * view.size);
     let mut rings = Vec::new();
     for poly in simple.0.iter() {
         if poly.unsigned_area() < MIN_RING_AREA * view_area {
@@ -168,6 +143,377 @@ fn outline(
         }
     }
     Outline { rings }
+}
+
+/// The triangles of one view, projected: every one counter-clockwise, over vertices that share
+/// an index exactly when they project to the same point.
+struct View {
+    /// The projected points, one per distinct projection.
+    points: Vec<Coord<f64>>,
+    /// Triangles over `points`, counter-clockwise.
+    triangles: Vec<[u32; 3]>,
+    /// The lower corner of the view's bounds.
+    lo: Coord<f64>,
+    /// The view's extent along each axis.
+    extent: Coord<f64>,
+    /// The view's larger side.
+    size: f64,
+}
+
+impl View {
+    /// `None` when nothing finite and of positive size is seen.
+    fn new(
+        points: &[[f64; 3]],
+        triangles: &[[u32; 3]],
+        u: usize,
+        v: usize,
+        front_only: bool,
+    ) -> Option<View> {
+        // Adding 0.0 turns -0.0 into 0.0, so that the two compare equal below.
+        let projected: Vec<Option<Coord<f64>>> = points
+            .iter()
+            .map(|p| {
+                let c = Coord {
+                    x: p.get(u).copied()? + 0.0,
+                    y: p.get(v).copied()? + 0.0,
+                };
+                (c.x.is_finite() && c.y.is_finite()).then_some(c)
+            })
+            .collect();
+        let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+        for c in projected.iter().flatten() {
+            lo = [lo[0].min(c.x), lo[1].min(c.y)];
+            hi = [hi[0].max(c.x), hi[1].max(c.y)];
+        }
+        let size = (hi[0] - lo[0]).max(hi[1] - lo[1]);
+        if !(size.is_finite() && size > 0.0) {
+            return None;
+        }
+        // One index per distinct projected point, in sorted order (deterministic, no hashing).
+        let mut order: Vec<usize> = (0..projected.len())
+            .filter(|&i| projected.get(i).is_some_and(|c| c.is_some()))
+            .collect();
+        let key = |i: usize| projected.get(i).copied().flatten().unwrap_or_default();
+        order.sort_by(|&a, &b| {
+            let (p, q) = (key(a), key(b));
+            p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y))
+        });
+        let mut id = vec![u32::MAX; projected.len()];
+        let mut distinct: Vec<Coord<f64>> = Vec::new();
+        for &i in &order {
+            let c = key(i);
+            if distinct.last() != Some(&c) {
+                distinct.push(c);
+            }
+            if let Some(slot) = id.get_mut(i) {
+                *slot = (distinct.len() - 1) as u32;
+            }
+        }
+        let at = |i: u32| -> Option<(u32, Coord<f64>)> {
+            let k = *id.get(i as usize)?;
+            Some((k, *distinct.get(k as usize)?))
+        };
+        let min_area = MIN_TRIANGLE_AREA * size * size;
+        let kept = triangles
+            .iter()
+            .filter_map(|t| {
+                let ((ia, a), (ib, b), (ic, c)) = (at(t[0])?, at(t[1])?, at(t[2])?);
+                let cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+                // Seen edge-on (or NaN): adds nothing.
+                let seen = cross.abs() * 0.5 > min_area;
+                if !seen || (front_only && cross < 0.0) {
+                    return None;
+                }
+                Some(if cross > 0.0 {
+                    [ia, ib, ic]
+                } else {
+                    [ia, ic, ib]
+                })
+            })
+            .collect();
+        Some(View {
+            points: distinct,
+            triangles: kept,
+            lo: Coord { x: lo[0], y: lo[1] },
+            extent: Coord {
+                x: hi[0] - lo[0],
+                y: hi[1] - lo[1],
+            },
+            size,
+        })
+    }
+
+    /// The union of the triangles: exact when its outline is short, else rasterised to a
+    /// fraction of the simplification tolerance.
+    fn union(&self) -> MultiPolygon<f64> {
+        let edges = self.outline_edges();
+        if edges.len() <= EXACT_EDGES {
+            self.overlay(edges)
+        } else {
+            self.rasterised(&edges)
+        }
+    }
+
+    /// The union of the triangles, exactly (up to the overlay's snapping).
+    #[cfg(test)]
+    fn exact_union(&self) -> MultiPolygon<f64> {
+        self.overlay(self.outline_edges())
+    }
+
+    /// The edges of the triangles that bound their union, as directed edges between point
+    /// indices (the union on their left).
+    ///
+    /// The union is where the triangles' winding number is positive. An edge that two
+    /// triangles run along in opposite directions (neighbours side by side in the view) adds
+    /// nothing to it, so those pairs are cancelled: what is left is the outline of the
+    /// projection (silhouette edges, the mesh's borders, folds), a few per cent of the edges of a
+    /// fine mesh.
+    fn outline_edges(&self) -> Vec<(u32, u32)> {
+        // Each edge once, from its lower index, with +1 per triangle running it upwards and -1
+        // per triangle running it downwards.
+        let mut edges: Vec<(u32, u32, i32)> = Vec::with_capacity(3 * self.triangles.len());
+        for t in &self.triangles {
+            for (p, q) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
+                edges.push(if p < q { (p, q, 1) } else { (q, p, -1) });
+            }
+        }
+        edges.sort_unstable();
+        let mut directed: Vec<(u32, u32)> = Vec::new();
+        for group in edges.chunk_by(|a, b| (a.0, a.1) == (b.0, b.1)) {
+            let Some(&(p, q, _)) = group.first() else {
+                continue;
+            };
+            let net: i32 = group.iter().map(|e| e.2).sum();
+            let edge = if net > 0 { (p, q) } else { (q, p) };
+            directed.extend(std::iter::repeat_n(edge, net.unsigned_abs() as usize));
+        }
+        directed
+    }
+
+    /// The region of positive winding of `edges` (from [`View::outline_edges`]).
+    fn overlay(&self, edges: Vec<(u32, u32)>) -> MultiPolygon<f64> {
+        positive_region(&self.points, edges)
+    }
+
+    /// The union on rows a fraction of the tolerance high: in each row, the x-range of the union's
+    /// part in it (so that parts thinner than a row stay), read off the outline `edges` alone
+    /// (from [`View::outline_edges`]). The outline moves up or down by less than a row, never
+    /// sideways beyond the triangles.
+    fn rasterised(&self, edges: &[(u32, u32)]) -> MultiPolygon<f64> {
+        let cell = SIMPLIFY * self.size / CELLS_PER_TOLERANCE;
+        // Whole rows from the lower corner; one more when the top falls on a row's edge.
+        let rows = (self.extent.y / cell).floor() as u32 + 1;
+        // A point of the union in a row is either on the row's centre line (as seen from above
+        // or below) or cut off from it by the outline, which then passes through the row at the
+        // same x: the row's part is the union's section at the centre plus the outline's pieces.
+        let mut spans: Vec<(u32, f64, f64)> = Vec::new();
+        let mut crossings: Vec<(u32, f64, i32)> = Vec::new();
+        // y in rows from the lower corner, x as it is.
+        let at = |i: u32| {
+            self.points.get(i as usize).map(|c| Coord {
+                x: c.x,
+                y: (c.y - self.lo.y) / cell,
+            })
+        };
+        let row = |y: f64| (y.max(0.0) as u32).min(rows - 1);
+        for &(from, to) in edges {
+            let (Some(p), Some(q)) = (at(from), at(to)) else {
+                continue;
+            };
+            // The union is on the edge's left: a downward edge is entered from the left.
+            let winding = if q.y > p.y { -1 } else { 1 };
+            // From the lower end, so that every piece of an edge is clipped alike.
+            let (p, q) = if (p.y, p.x) <= (q.y, q.x) {
+                (p, q)
+            } else {
+                (q, p)
+            };
+            let x = |y: f64| p.x + (y - p.y) * (q.x - p.x) / (q.y - p.y);
+            for j in row(p.y)..=row(q.y) {
+                let (ya, yb, yc) = (f64::from(j), f64::from(j + 1), f64::from(j) + 0.5);
+                let (x0, x1) = if q.y > p.y {
+                    let (x0, x1) = (x(p.y.max(ya)), x(q.y.min(yb)));
+                    (x0.min(x1), x0.max(x1))
+                } else {
+                    (p.x.min(q.x), p.x.max(q.x))
+                };
+                spans.push((j, x0, x1));
+                // Half-open, so that an edge ending on the centre line counts once.
+                if p.y <= yc && yc < q.y {
+                    crossings.push((j, x(yc), winding));
+                }
+            }
+        }
+        crossings.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
+        for line in crossings.chunk_by(|a, b| a.0 == b.0) {
+            let (mut winding, mut entered) = (0, 0.0);
+            for &(j, x, w) in line {
+                let before = winding;
+                winding += w;
+                if before <= 0 && winding > 0 {
+                    entered = x;
+                } else if before > 0 && winding <= 0 {
+                    spans.push((j, entered, x));
+                }
+            }
+        }
+        // Spans of a row that touch (up to rounding) are one.
+        spans.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        let gap = 1e-9 * self.size;
+        let mut merged: Vec<(u32, f64, f64)> = Vec::with_capacity(spans.len());
+        for &(j, x0, x1) in &spans {
+            match merged.last_mut() {
+                Some(last) if last.0 == j && x0 <= last.2 + gap => last.2 = last.2.max(x1),
+                _ => merged.push((j, x0, x1)),
+            }
+        }
+        // The outline of the rows' rectangles, counter-clockwise: up their right sides, down
+        // their left sides, and along each line between rows where one side only is covered.
+        let mut ends: Vec<((u32, f64), (u32, f64))> = Vec::with_capacity(3 * merged.len());
+        for &(j, x0, x1) in &merged {
+            ends.push(((j, x1), (j + 1, x1)));
+            ends.push(((j + 1, x0), (j, x0)));
+        }
+        let of_row = |j: u32| {
+            let from = merged.partition_point(|s| s.0 < j);
+            let to = merged.partition_point(|s| s.0 <= j);
+            merged.get(from..to).unwrap_or(&[])
+        };
+        let mut lines: Vec<u32> = merged.iter().flat_map(|s| [s.0, s.0 + 1]).collect();
+        lines.dedup();
+        lines.sort_unstable();
+        lines.dedup();
+        let mut xs = Vec::new();
+        for line in lines {
+            let below = line.checked_sub(1).map(of_row).unwrap_or(&[]);
+            for (x0, x1, rightwards) in one_sided(below, of_row(line), &mut xs) {
+                ends.push(if rightwards {
+                    ((line, x0), (line, x1))
+                } else {
+                    ((line, x1), (line, x0))
+                });
+            }
+        }
+        // One index per distinct corner.
+        let order = |p: &(u32, f64), q: &(u32, f64)| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1));
+        let mut corners: Vec<(u32, f64)> = ends.iter().flat_map(|&(p, q)| [p, q]).collect();
+        corners.sort_by(order);
+        corners.dedup_by(|p, q| order(p, q).is_eq());
+        let index = |p: &(u32, f64)| corners.binary_search_by(|c| order(c, p)).ok();
+        let edges: Vec<(u32, u32)> = ends
+            .iter()
+            .filter_map(|(p, q)| Some((index(p)? as u32, index(q)? as u32)))
+            .collect();
+        let points: Vec<Coord<f64>> = corners
+            .iter()
+            .map(|&(j, x)| Coord {
+                x,
+                y: self.lo.y + f64::from(j) * cell,
+            })
+            .collect();
+        positive_region(&points, edges)
+    }
+}
+
+/// Along a line between two rows of merged spans (row, from x, to x): the stretches covered from
+/// one side only, as (from x, to x, covered from above). `xs` is scratch space.
+fn one_sided(
+    below: &[(u32, f64, f64)],
+    above: &[(u32, f64, f64)],
+    xs: &mut Vec<f64>,
+) -> Vec<(f64, f64, bool)> {
+    xs.clear();
+    xs.extend(below.iter().chain(above).flat_map(|&(_, a, b)| [a, b]));
+    xs.sort_by(f64::total_cmp);
+    xs.dedup();
+    // Every span's ends are among the breakpoints, so a span covers all of [a, b] or none of
+    // it; asking for [a, b] whole (not its midpoint) holds when a and b are a float apart.
+    let covers = |spans: &[(u32, f64, f64)], a: f64, b: f64| {
+        let k = spans.partition_point(|s| s.2 < b);
+        spans.get(k).is_some_and(|s| s.1 <= a)
+    };
+    let mut out: Vec<(f64, f64, bool)> = Vec::new();
+    for w in xs.windows(2) {
+        let &[a, b] = w else { continue };
+        let (up, down) = (covers(above, a, b), covers(below, a, b));
+        if up == down {
+            continue;
+        }
+        match out.last_mut() {
+            Some(last) if last.1 == a && last.2 == up => last.1 = b,
+            _ => out.push((a, b, up)),
+        }
+    }
+    out
+}
+
+/// The region where closed `edges` between `points` (as many edges into each point as out
+/// of it) wind positively.
+fn positive_region(points: &[Coord<f64>], edges: Vec<(u32, u32)>) -> MultiPolygon<f64> {
+    let mut rings: Vec<Polygon<f64>> = cycles(edges, points.len())
+        .into_iter()
+        .filter(|cycle| cycle.len() >= 3)
+        .map(|cycle| {
+            let ring = cycle
+                .iter()
+                .filter_map(|&k| points.get(k as usize).copied())
+                .collect();
+            Polygon::new(LineString::new(ring), Vec::new())
+        })
+        .collect();
+    // geo's union counts windings in the direction of the first ring that has one: a
+    // counter-clockwise ring first makes it keep where the winding is positive, with every
+    // other ring, of either direction, adding its own.
+    let Some(first) = rings
+        .iter()
+        .position(|p| p.exterior().winding_order() == Some(WindingOrder::CounterClockwise))
+    else {
+        return MultiPolygon::new(Vec::new());
+    };
+    rings.swap(0, first);
+    geo::unary_union(&rings)
+}
+
+/// Splits directed edges over `n` vertices, with as many edges into every vertex as out of it,
+/// into closed walks (lists of vertices, the first not repeated at the end).
+fn cycles(mut edges: Vec<(u32, u32)>, n: usize) -> Vec<Vec<u32>> {
+    edges.sort_unstable();
+    // Outgoing edges of vertex k are edges[start[k]..start[k + 1]]; next[k] is the first unused.
+    let mut start = vec![0usize; n + 1];
+    for &(p, _) in &edges {
+        if let Some(s) = start.get_mut(p as usize + 1) {
+            *s += 1;
+        }
+    }
+    for k in 0..n {
+        start[k + 1] += start[k];
+    }
+    let mut next: Vec<usize> = start.iter().take(n).copied().collect();
+    let mut out = Vec::new();
+    for s in 0..n {
+        loop {
+            let mut walk = Vec::new();
+            let mut cur = s;
+            // Balanced degrees: a walk from s can only end back at s.
+            while let (Some(&i), Some(&end)) = (next.get(cur), start.get(cur + 1)) {
+                if i >= end {
+                    break;
+                }
+                let Some(&(_, q)) = edges.get(i) else { break };
+                next[cur] += 1;
+                walk.push(cur as u32);
+                cur = q as usize;
+                if cur == s {
+                    break;
+                }
+            }
+            if walk.is_empty() {
+                break;
+            }
+            out.push(walk);
+        }
+    }
+    out
 }
 
 fn ring(ls: &LineString<f64>, hole: bool) -> Ring {
@@ -193,6 +539,176 @@ mod tests {
             })
             .sum::<f64>()
             * 0.5
+    }
+
+    /// The union as it was first computed, one polygon per triangle into the overlay: the
+    /// reference the edge-cancelling union must agree with.
+    fn reference_union(view: &View) -> MultiPolygon<f64> {
+        let polygons: Vec<Polygon<f64>> = view
+            .triangles
+            .iter()
+            .map(|t| {
+                let c = |i: u32| view.points[i as usize];
+                let ring = vec![c(t[0]), c(t[1]), c(t[2]), c(t[0])];
+                Polygon::new(LineString::new(ring), Vec::new())
+            })
+            .collect();
+        geo::unary_union(&polygons)
+    }
+
+    fn holes(m: &MultiPolygon<f64>, min_area: f64) -> usize {
+        m.0.iter()
+            .flat_map(|p| p.interiors())
+            .filter(|h| Polygon::new((*h).clone(), Vec::new()).unsigned_area() >= min_area)
+            .count()
+    }
+
+    fn signed(o: &Outline) -> f64 {
+        o.rings
+            .iter()
+            .map(|r| area(r).abs() * if r.hole { -1.0 } else { 1.0 })
+            .sum()
+    }
+
+    /// Checks one mesh in its three views against the reference union; returns the holes seen.
+    fn agrees_with_the_reference(name: &str, mesh: &Mesh) -> usize {
+        let world: Vec<[f64; 3]> = mesh.vertices().iter().map(|p| [p.x, p.y, p.z]).collect();
+        let closed = mesh.report().watertight && mesh.report().winding_consistent;
+        let mut seen = 0;
+        for (u, v) in [(0, 1), (0, 2), (1, 2)] {
+            let view = View::new(&world, mesh.triangles(), u, v, closed).expect("a view");
+            let (exact, slow) = (view.exact_union(), reference_union(&view));
+            let (a, b) = (exact.unsigned_area(), slow.unsigned_area());
+            assert!(
+                a > 0.0 && (a - b).abs() <= 1e-6 * b,
+                "{name} {u}{v}: {a} vs {b}"
+            );
+            let min = MIN_RING_AREA * view.size * view.size;
+            assert_eq!(holes(&exact, min), holes(&slow, min), "{name} {u}{v}");
+            // Rasterised, the union grows by less than the tolerance and keeps its holes.
+            let band = SIMPLIFY * view.size * slow.0.iter().map(perimeter).sum::<f64>();
+            let raster = view.rasterised(&view.outline_edges());
+            let r = raster.unsigned_area();
+            assert!(
+                r >= 0.99 * b && r <= 1.01 * b + band,
+                "{name} {u}{v}: rasterised {r} vs {b} (band {band})"
+            );
+            assert_eq!(holes(&raster, min), holes(&slow, min), "{name} {u}{v}");
+            // The drawn outline: simplified, within the tolerance band of the exact union.
+            let o = outline(&world, mesh.triangles(), u, v, closed);
+            assert!(
+                (signed(&o) - b).abs() <= 0.01 * b + band,
+                "{name} {u}{v}: drawn {} vs {b}",
+                signed(&o)
+            );
+            let drawn_holes = o.rings.iter().filter(|r| r.hole).count();
+            assert_eq!(drawn_holes, holes(&slow, min), "{name} {u}{v}: {o:?}");
+            seen += drawn_holes;
+        }
+        seen
+    }
+
+    fn perimeter(p: &Polygon<f64>) -> f64 {
+        use geo::{Euclidean, line_measures::LengthMeasurable};
+        std::iter::once(p.exterior())
+            .chain(p.interiors())
+            .map(|r| r.length(&Euclidean))
+            .sum()
+    }
+
+    fn mesh_file(path: &std::path::Path) -> Mesh {
+        let (v, t) = crate::geometry::io::read_mesh_file(path).expect("reads the mesh");
+        Mesh::new(v, t).expect("a mesh")
+    }
+
+    #[test]
+    fn the_shipped_meshes_match_the_union_of_their_triangles() {
+        let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+        let mug = mesh_file(&root.join("examples/meshes/mug.obj"));
+        assert!(
+            agrees_with_the_reference("mug", &mug) >= 1,
+            "the handle's hole"
+        );
+        agrees_with_the_reference(
+            "hammer",
+            &mesh_file(&root.join("examples/meshes/hammer.obj")),
+        );
+        let mut files: Vec<_> = std::fs::read_dir(root.join("tests/data/meshes"))
+            .expect("tests/data/meshes")
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.extension().is_some_and(|x| x == "obj"))
+            .collect();
+        files.sort();
+        assert!(!files.is_empty());
+        for f in &files {
+            agrees_with_the_reference(&f.display().to_string(), &mesh_file(f));
+        }
+        let rotated = ObjectModel::from_primitive(
+            Primitive::Box {
+                size: [0.06, 0.08, 0.15],
+            },
+            MassSpec::Mass(0.4),
+        )
+        .expect("box")
+        .transformed(&nalgebra::Isometry3::rotation(nalgebra::Vector3::new(
+            0.3, -0.5, 0.9,
+        )));
+        agrees_with_the_reference("rotated box", rotated.mesh());
+    }
+
+    #[test]
+    fn the_ycb_cracker_box_matches_the_union_of_its_triangles() {
+        let p = std::path::Path::new("/work/shared/data/meshes/reference/ycb_CrackerBox.obj");
+        if !p.exists() {
+            eprintln!("skipped: {} is absent", p.display());
+            return;
+        }
+        agrees_with_the_reference("cracker box", &mesh_file(p));
+    }
+
+    #[test]
+    fn nothing_finite_draws_nothing() {
+        let nan = [f64::NAN, 0.0, 0.0];
+        let tri = [[0, 1, 2]];
+        for pts in [
+            vec![],
+            vec![nan, nan, nan],
+            vec![[0.0; 3], [1.0, 0.0, 0.0], [2.0, 0.0, 0.0]],
+            vec![[0.0; 3], [f64::INFINITY, 0.0, 0.0], [0.0, 1.0, 0.0]],
+        ] {
+            assert!(outline(&pts, &tri, 0, 1, false).rings.is_empty(), "{pts:?}");
+        }
+        // A NaN corner drops its triangle only; out-of-range indices likewise.
+        let pts = vec![[0.0; 3], [1.0, 0.0, 0.0], [0.0, 1.0, 0.0], nan];
+        let o = outline(&pts, &[[0, 1, 2], [0, 1, 3], [0, 9, 2]], 0, 1, false);
+        assert_eq!(o.rings.len(), 1);
+        assert!((signed(&o) - 0.5).abs() < 1e-9, "{o:?}");
+    }
+
+    proptest::proptest! {
+        /// Triangles on a small grid (shared corners, shared and overlapping edges, both
+        /// windings, folds): the edge-cancelling union is the union.
+        #[test]
+        fn any_triangle_soup_has_the_union_of_its_triangles(
+            corners in proptest::collection::vec((0u8..6, 0u8..6), 3..30),
+        ) {
+            let pts: Vec<[f64; 3]> = corners
+                .iter()
+                .map(|&(x, y)| [f64::from(x), f64::from(y), 0.0])
+                .collect();
+            let tris: Vec<[u32; 3]> = (0..pts.len() as u32 / 3)
+                .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
+                .collect();
+            if let Some(view) = View::new(&pts, &tris, 0, 1, false) {
+                let (a, b) = (view.exact_union().unsigned_area(), reference_union(&view).unsigned_area());
+                proptest::prop_assert!((a - b).abs() <= 1e-9 * b.max(1.0), "{a} vs {b}");
+                // Rasterised: never smaller, larger by less than half the tolerance all round.
+                let reference = reference_union(&view);
+                let band = 0.5 * SIMPLIFY * view.size * reference.0.iter().map(perimeter).sum::<f64>();
+                let r = view.rasterised(&view.outline_edges()).unsigned_area();
+                proptest::prop_assert!(r >= b - 1e-9 && r <= b + band + 1e-9, "{r} vs {b} (band {band})");
+            }
+        }
     }
 
     #[test]
