@@ -298,3 +298,33 @@ fn plan_follows_a_set_mass() {
     let heavy = force(&s).expect("a grip for the heavier hammer");
     assert!(heavy > light, "{heavy} N for 3 kg, {light} N before");
 }
+
+#[test]
+fn a_set_opening_and_its_ends_follow_each_other() {
+    let mut s = Session::new(SessionOptions::default()).expect("the shipped knowledge base loads");
+    ok(&mut s, "load examples/box_wall.grasp");
+    ok(&mut s, "set hand.max_opening = 50 mm");
+    let facts = ok(&mut s, "facts");
+    let line = |facts: &str, slot: &str| {
+        facts
+            .lines()
+            .find(|l| l.starts_with(slot))
+            .map(str::to_string)
+            .unwrap_or_default()
+    };
+    assert!(
+        line(&facts, "hand.opening ").contains("0 mm .. 50 mm"),
+        "{facts}"
+    );
+    ok(&mut s, "set hand.opening = 10 mm .. 70 mm");
+    let facts = ok(&mut s, "facts");
+    assert!(
+        line(&facts, "hand.min_opening ").contains("10 mm  (computed"),
+        "{facts}"
+    );
+    // The end set by hand stays as given.
+    assert!(
+        line(&facts, "hand.max_opening ").contains("50 mm  (given"),
+        "{facts}"
+    );
+}

@@ -421,36 +421,11 @@ fn hand(
             library_hand(ctx, DEFAULT_HAND, None)?
         }
     };
-    // opening and min/max opening complete each other.
-    let computed = |detail: &str| Provenance::Computed {
-        by: "problem loader".into(),
-        detail: Some(detail.into()),
-    };
-    if let Some(Value::Range(r)) = ent.get("opening").cloned() {
-        if ent.get("min_opening").is_none() {
-            ent.set(
-                "min_opening",
-                r.0.clone(),
-                computed("the low end of hand.opening"),
-            );
-        }
-        if ent.get("max_opening").is_none() {
-            ent.set(
-                "max_opening",
-                r.1.clone(),
-                computed("the high end of hand.opening"),
-            );
-        }
-    } else if let (Some(lo), Some(hi)) = (
-        ent.get("min_opening").cloned(),
-        ent.get("max_opening").cloned(),
-    ) {
-        ent.set(
-            "opening",
-            Value::range(lo, hi),
-            computed("hand.min_opening .. hand.max_opening"),
-        );
-    }
+    let keep = [
+        ent.get("min_opening").is_some(),
+        ent.get("max_opening").is_some(),
+    ];
+    complete_opening(&mut ent, true, keep);
     Ok(ent)
 }
 
@@ -525,6 +500,46 @@ fn lengths3(ctx: &Ctx<'_>, v: &Value, span: Span, what: &str) -> Result<[f64; 3]
     match qs.as_slice() {
         [x, y, z] if items.len() == 3 => Ok([*x, *y, *z]),
         _ => Err(ctx.invalid(span, format!("{what} must be three lengths [x, y, z]"))),
+    }
+}
+
+/// `hand.opening` and `hand.min_opening` / `max_opening` complete each other: with
+/// `from_opening` and an opening range, its ends become the min and max (those in `keep` stay as
+/// they are); otherwise a min and a max make the opening.
+pub(crate) fn complete_opening(hand: &mut InputEntity, from_opening: bool, keep: [bool; 2]) {
+    let computed = |detail: &str| Provenance::Computed {
+        by: "problem loader".into(),
+        detail: Some(detail.into()),
+    };
+    match hand.get("opening").cloned() {
+        Some(Value::Range(r)) if from_opening => {
+            if !keep[0] {
+                hand.set(
+                    "min_opening",
+                    r.0.clone(),
+                    computed("the low end of hand.opening"),
+                );
+            }
+            if !keep[1] {
+                hand.set(
+                    "max_opening",
+                    r.1.clone(),
+                    computed("the high end of hand.opening"),
+                );
+            }
+        }
+        _ => {
+            if let (Some(lo), Some(hi)) = (
+                hand.get("min_opening").cloned(),
+                hand.get("max_opening").cloned(),
+            ) {
+                hand.set(
+                    "opening",
+                    Value::range(lo, hi),
+                    computed("hand.min_opening .. hand.max_opening"),
+                );
+            }
+        }
     }
 }
 

@@ -360,34 +360,8 @@ fn apply_overrides(problem: &mut Problem, overrides: &[Override], kb: &Knowledge
         );
     }
     if set("hand", "opening") || set("hand", "min_opening") || set("hand", "max_opening") {
-        let hand = entity_of(problem, "hand");
-        if set("hand", "opening") {
-            if let Some(Value::Range(r)) = hand.get("opening").cloned() {
-                if !set("hand", "min_opening") {
-                    hand.set(
-                        "min_opening",
-                        r.0.clone(),
-                        computed("the low end of hand.opening"),
-                    );
-                }
-                if !set("hand", "max_opening") {
-                    hand.set(
-                        "max_opening",
-                        r.1.clone(),
-                        computed("the high end of hand.opening"),
-                    );
-                }
-            }
-        } else if let (Some(lo), Some(hi)) = (
-            hand.get("min_opening").cloned(),
-            hand.get("max_opening").cloned(),
-        ) {
-            hand.set(
-                "opening",
-                Value::range(lo, hi),
-                computed("hand.min_opening .. hand.max_opening"),
-            );
-        }
+        let keep = [set("hand", "min_opening"), set("hand", "max_opening")];
+        crate::problem::complete_opening(entity_of(problem, "hand"), set("hand", "opening"), keep);
     }
     // With a model, the loader saw the new mass or density in the block; without one, the other
     // follows here.
