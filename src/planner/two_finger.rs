@@ -326,6 +326,19 @@ pub fn search(
             width: Some(c.width),
         });
     };
+    // Step 3: the approach from the standoff to the grip, against the scene and the object.
+    let sweep = |pose: &GripPose, clearance: f64| {
+        collision::sweep(
+            inp.scene,
+            inp.model,
+            placement,
+            &jaw,
+            pose,
+            inp.standoff,
+            APPROACH_CLEARANCE,
+            clearance,
+        )
+    };
     let mut memory = EpsilonMemory::default();
     let mut queue: Vec<Queued> = Vec::new();
     let mut id = 0usize;
@@ -460,16 +473,7 @@ pub fn search(
         }
         feasible += 1;
         counts.swept += 1;
-        let verdict = collision::sweep(
-            inp.scene,
-            inp.model,
-            placement,
-            &jaw,
-            &pose,
-            inp.standoff,
-            APPROACH_CLEARANCE,
-            clearance,
-        )?;
+        let verdict = sweep(&pose, clearance)?;
         match verdict {
             Some((reason, detail)) => reject(tally, q.id, &q.cand, &q.approach, reason, detail),
             None => {
@@ -503,16 +507,7 @@ pub fn search(
         }
         feasible += 1;
         counts.swept += 1;
-        let verdict = collision::sweep(
-            inp.scene,
-            inp.model,
-            placement,
-            &jaw,
-            &pose,
-            inp.standoff,
-            APPROACH_CLEARANCE,
-            clearance,
-        )?;
+        let verdict = sweep(&pose, clearance)?;
         match verdict {
             Some((reason, detail)) => reject(tally, q.id, &q.cand, &q.approach, reason, detail),
             None => clear.push((q, SweepOutcome::Clear)),
