@@ -700,13 +700,17 @@ mod tests {
                 .map(|i| [3 * i, 3 * i + 1, 3 * i + 2])
                 .collect();
             if let Some(view) = View::new(&pts, &tris, 0, 1, false) {
+                // The overlay snaps crossings to an integer grid about size / 2^30 fine, so two
+                // unions of the same soup may differ by that times the outline's length (a few
+                // 1e-9 here); a lost or doubled triangle would differ by at least 0.5.
+                let noise = 1e-6 * view.size * view.size;
                 let (a, b) = (view.exact_union().unsigned_area(), reference_union(&view).unsigned_area());
-                proptest::prop_assert!((a - b).abs() <= 1e-9 * b.max(1.0), "{a} vs {b}");
+                proptest::prop_assert!((a - b).abs() <= noise, "{a} vs {b}");
                 // Rasterised: never smaller, larger by less than half the tolerance all round.
                 let reference = reference_union(&view);
                 let band = 0.5 * SIMPLIFY * view.size * reference.0.iter().map(perimeter).sum::<f64>();
                 let r = view.rasterised(&view.outline_edges()).unsigned_area();
-                proptest::prop_assert!(r >= b - 1e-9 && r <= b + band + 1e-9, "{r} vs {b} (band {band})");
+                proptest::prop_assert!(r >= b - noise && r <= b + band + noise, "{r} vs {b} (band {band})");
             }
         }
     }
