@@ -378,3 +378,64 @@ fn a_bad_pose_is_an_input_error_at_its_span() {
     }
     let _ = std::fs::remove_dir_all(&dir);
 }
+
+#[test]
+fn a_bad_size_or_mass_is_refused_at_its_own_value() {
+    let dir = std::env::temp_dir().join(format!("prehensile-size-cli-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    // (object body, the message, the line:col of the offending value)
+    for (body, needle, at) in [
+        (
+            "shape sphere(diameter: 0 mm)\n  mass 1 kg",
+            "diameter must be positive, got 0 m",
+            "size.grasp:2:26",
+        ),
+        (
+            "shape cone(diameter: 30 mm, length: -5 mm)\n  mass 1 kg",
+            "length must be positive, got -5 mm",
+            "size.grasp:2:39",
+        ),
+        (
+            "shape box(size: [40 mm, 0 mm, 60 mm])\n  mass 1 kg",
+            "size must be three positive lengths",
+            "size.grasp:2:19",
+        ),
+        (
+            "shape box(size: [40 mm, 50 mm, 60 mm])\n  mass -1 g",
+            "`mass` must be positive",
+            "size.grasp:3:8",
+        ),
+        (
+            "shape box(size: [40 mm, 50 mm, 60 mm])\n  density 0 kg/m^3",
+            "`density` must be positive",
+            "size.grasp:3:11",
+        ),
+    ] {
+        let file = dir.join("size.grasp");
+        std::fs::write(
+            &file,
+            format!("object o {{\n  {body}\n}}\ntask lift {{ }}\nhand robotiq_2f85\n"),
+        )
+        .expect("write");
+        let o = run(&[file.to_str().expect("utf-8 temp path")]);
+        let e = stderr(&o);
+        assert_eq!(o.status.code(), Some(2), "{body}: {e}");
+        assert!(e.contains(needle) && e.contains(at), "{body}: {e}");
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+}
+
+#[test]
+fn a_folder_is_not_a_problem_file() {
+    for cmd in ["plan", "choose"] {
+        let o = Command::new(env!("CARGO_BIN_EXE_prehensile"))
+            .args([cmd, "examples"])
+            .current_dir(env!("CARGO_MANIFEST_DIR"))
+            .output()
+            .expect("the binary runs");
+        let e = String::from_utf8_lossy(&o.stderr);
+        assert_eq!(o.status.code(), Some(2), "{cmd}: {e}");
+        assert!(e.contains("examples: is a folder"), "{cmd}: {e}");
+        assert!(o.stdout.is_empty(), "{cmd} planned something");
+    }
+}

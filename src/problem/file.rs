@@ -82,6 +82,18 @@ pub fn load_file(
     registry: &Registry,
     opts: &LoadOptions,
 ) -> Result<Loaded, LoadFailure> {
+    // `check_paths` walks folders; a problem is one file, and planning the first file of a
+    // folder in silence would answer a question nobody asked.
+    if path.is_dir() {
+        return Err(LoadFailure {
+            diagnostics: Vec::new(),
+            sources: SourceMap::new(),
+            message: Some(format!(
+                "{}: is a folder; give one problem file (plan --batch plans every file of a folder)",
+                path.display()
+            )),
+        });
+    }
     let env = CheckEnv::with_builtins(registry.signatures());
     let report =
         check_paths(&[path.to_path_buf()], &kb.sources(), &env).map_err(|e| LoadFailure {

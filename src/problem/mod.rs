@@ -503,6 +503,19 @@ fn lengths3(ctx: &Ctx<'_>, v: &Value, span: Span, what: &str) -> Result<[f64; 3]
     }
 }
 
+/// Three lengths that are sizes (a box's or an obstacle's): each positive and finite.
+fn sizes3(ctx: &Ctx<'_>, v: &Value, span: Span, what: &str) -> Result<[f64; 3], ProblemError> {
+    let size = lengths3(ctx, v, span, what)?;
+    if size.iter().all(|s| s.is_finite() && *s > 0.0) {
+        Ok(size)
+    } else {
+        Err(ctx.invalid(
+            span,
+            format!("{what} must be three positive lengths, got {v}"),
+        ))
+    }
+}
+
 /// `hand.opening` and `hand.min_opening` / `max_opening` complete each other: with
 /// `from_opening` and an opening range, its ends become the min and max (those in `keep` stay as
 /// they are); otherwise a min and a max make the opening.
@@ -598,9 +611,7 @@ fn scene(ctx: &Ctx<'_>, e: &EntityDecl) -> Result<SceneParts, ProblemError> {
                     let v = constant(&a.value, ctx.kb.taxonomies())
                         .map_err(|e| ctx.invalid(e.span, e.message))?;
                     match a.name.as_ref().map(|n| n.name.as_str()) {
-                        Some("size") | None => {
-                            size = Some(lengths3(ctx, &v, a.value.span, "size")?)
-                        }
+                        Some("size") | None => size = Some(sizes3(ctx, &v, a.value.span, "size")?),
                         Some("at") => at = lengths3(ctx, &v, a.value.span, "at")?,
                         Some(other) => {
                             return Err(ctx.invalid(

@@ -16,14 +16,39 @@ enum ShapeSpec {
     Mesh { path: String, span: Span },
 }
 
+/// A primitive's dimension: a positive, finite length, refused at its own span under the name
+/// the file gives it (`diameter`, not the radius the model is built from).
 fn length_arg(ctx: &Ctx<'_>, e: &Expr, what: &str) -> Result<f64, ProblemError> {
     match constant(e, ctx.kb.taxonomies()) {
+        Ok(Value::Quantity(q))
+            if q.dim == Dim::LENGTH && !(q.value.is_finite() && q.value > 0.0) =>
+        {
+            Err(ctx.invalid(e.span, format!("{what} must be positive, got {q}")))
+        }
         Ok(Value::Quantity(q)) if q.dim == Dim::LENGTH => Ok(q.value),
         Ok(v) => Err(ctx.invalid(
             e.span,
             format!("{what} must be a length, got {} ({v})", v.type_name()),
         )),
         Err(err) => Err(ctx.invalid(err.span, err.message)),
+    }
+}
+
+/// A mass or density: positive and finite, refused at the value the file gives.
+fn positive(
+    ctx: &Ctx<'_>,
+    p: &crate::dsl::ast::Property,
+    dim: Dim,
+    what: &str,
+) -> Result<Quantity, ProblemError> {
+    let q = ctx.quantity(p, dim, what)?;
+    if q.value.is_finite() && q.value > 0.0 {
+        Ok(q)
+    } else {
+        Err(ctx.invalid(
+            p.value.span,
+            format!("`{}` must be positive, got {q}", p.key.name),
+        ))
     }
 }
 
@@ -69,7 +94,7 @@ fn primitive(ctx: &Ctx<'_>, e: &Expr) -> Result<Primitive, ProblemError> {
             ("box", "size") => {
                 let v = constant(&a.value, ctx.kb.taxonomies())
                     .map_err(|e| ctx.invalid(e.span, e.message))?;
-                size = Some(super::lengths3(ctx, &v, a.value.span, "size")?);
+                size = Some(super::sizes3(ctx, &v, a.value.span, "size")?);
             }
             (_, "diameter") if shape != "box" => {
                 diameter = Some(length_arg(ctx, &a.value, "diameter")?)
@@ -241,8 +266,8 @@ pub(super) fn load(
                     }
                 }
             }
-            "mass" => mass = Some((ctx.quantity(p, Dim::MASS, "mass")?, p.span)),
-            "density" => density = Some((ctx.quantity(p, Dim::DENSITY, "density")?, p.span)),
+            "mass" => mass = Some((positive(ctx, p, Dim::MASS, "mass")?, p.span)),
+            "density" => density = Some((positive(ctx, p, Dim::DENSITY, "density")?, p.span)),
             "pose" => {
                 if placed.is_some() {
                     return Err(ctx.invalid(p.span, "an object has one pose"));
