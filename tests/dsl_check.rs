@@ -517,3 +517,66 @@ fn check_is_deterministic_and_sorted() {
     sorted.sort();
     assert_eq!(positions, sorted, "{text}");
 }
+
+#[test]
+fn known_takes_one_fact() {
+    let env = CheckEnv::new();
+    // A fact of a problem entity, of `planner`, or of an entity bound by `exists`.
+    assert!(rule_codes("  not known(object.mass)", &env).is_empty());
+    assert!(rule_codes("  known(task.force) or object.fragile", &env).is_empty());
+    assert!(rule_codes("  known(planner.safety_factor)", &env).is_empty());
+    assert!(rule_codes("  exists obstacle o where known(o.height)", &env).is_empty());
+    // A truth value: it cannot be compared with a number.
+    assert_eq!(
+        rule_codes("  known(object.mass) > 1", &env),
+        vec![code::TYPE]
+    );
+    // Not a fact: an entity alone, a condition, a node, a field of a field, a bound number.
+    for arg in ["object", "object.mass > 1 kg", "t.power", "[object.mass]"] {
+        let (map, diags, _) = check(
+            &[
+                ("a.tax", TAX),
+                ("s.facts", SLOTS),
+                ("r.rules", &rule(&format!("  known({arg})"))),
+            ],
+            &env,
+        );
+        let got: Vec<&str> = diags.iter().map(|d| d.code).collect();
+        assert_eq!(got, vec![code::KNOWN_ARGUMENT], "known({arg})");
+        // At the argument's span.
+        let d = &diags[0];
+        let span = d.labels[0].span;
+        assert_eq!(&map.text(d.labels[0].file)[span.start..span.end], arg);
+        let _ = render_plain(&diags, &map);
+    }
+    assert_eq!(
+        rule_codes("  w = object.width\n  known(w.x)", &env),
+        vec![code::KNOWN_ARGUMENT, code::TYPE]
+    );
+    assert_eq!(
+        rule_codes("  known(object.task.x)", &env),
+        vec![code::KNOWN_ARGUMENT, code::UNKNOWN_SLOT]
+    );
+    // An unknown head is an unknown name, reported once.
+    assert_eq!(
+        rule_codes("  known(objetc.mass)", &env),
+        vec![code::UNKNOWN_NAME]
+    );
+    // The slot is checked, with its hint.
+    let r = rule("  not known(object.mas)");
+    let (map, diags, _) = check(&[("a.tax", TAX), ("s.facts", SLOTS), ("r.rules", &r)], &env);
+    assert_eq!(diags.len(), 1);
+    assert!(render_plain(&diags, &map).contains("did you mean `mass`?"));
+    // Wrong arity is a parse error (the form takes one positional argument).
+    for bad in [
+        "known()",
+        "known(object.mass, task.force)",
+        "known(x: object.mass)",
+    ] {
+        assert_eq!(
+            rule_codes(&format!("  {bad}"), &env),
+            vec![code::ARGUMENTS],
+            "{bad}"
+        );
+    }
+}

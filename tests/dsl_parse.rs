@@ -78,6 +78,7 @@ fn sx(e: &Expr) -> String {
             format!("{}({})", func.name, a.join(" "))
         }
         ExprKind::Member { base, field } => format!("(. {} {})", sx(base), field.name),
+        ExprKind::Known(arg) => format!("(known {})", sx(arg)),
     }
 }
 
@@ -640,4 +641,55 @@ fn literal_limits() {
     );
     // Underflow is not an error: the value is 0.
     assert!(codes("rule r \"x\" when x > 1e-400 then end").is_empty());
+}
+
+#[test]
+fn known_is_a_special_form() {
+    let cases = [
+        ("known(task.lift)", "(known task.lift)"),
+        ("not known(task.lift)", "(not (known task.lift))"),
+        (
+            "known(task.lift) and task.lift",
+            "(and (known task.lift) task.lift)",
+        ),
+        ("not known(o.height) or x", "(or (not (known o.height)) x)"),
+        // The checker, not the parser, decides what the argument may be.
+        ("known(a > 1)", "(known (> a 1))"),
+        // Another call is still a call.
+        ("known_x(a)", "known_x(a)"),
+    ];
+    for (text, want) in cases {
+        assert_eq!(ex(text), want, "{text}");
+    }
+    // `known` remains a word: a slot or a symbol may be called so.
+    assert_eq!(ex("task.known == known"), "(== task.known known)");
+    // Exactly one positional argument.
+    for text in [
+        "rule r \"x (test)\" when known() then end",
+        "rule r \"x (test)\" when known(a.b, c.d) then end",
+        "rule r \"x (test)\" when known(fact: a.b) then end",
+    ] {
+        assert_eq!(codes(text), vec![code::ARGUMENTS], "{text}");
+    }
+    // In a rule's conditions and in `exists ... where`.
+    let Item::Rule(r) = one_item(
+        "rule r \"x (test)\"\nwhen\n  not known(task.lift)\n  exists obstacle o where known(o.height)\nthen\nend\n",
+    ) else {
+        panic!("not a rule");
+    };
+    assert!(matches!(
+        &r.conditions[0],
+        Condition::Test(Expr { kind: ExprKind::Unary { expr, .. }, .. })
+            if matches!(expr.kind, ExprKind::Known(_))
+    ));
+    assert!(matches!(
+        &r.conditions[1],
+        Condition::Exists(ExistsCond {
+            filter: Some(Expr {
+                kind: ExprKind::Known(_),
+                ..
+            }),
+            ..
+        })
+    ));
 }

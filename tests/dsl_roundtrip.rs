@@ -184,10 +184,12 @@ fn expr() -> impl Strategy<Value = Expr> {
                         })
                         .collect(),
                 })),
-            (inner, word()).prop_map(|(b, f)| e(ExprKind::Member {
+            (inner.clone(), word()).prop_map(|(b, f)| e(ExprKind::Member {
                 base: Box::new(b),
                 field: id(&f)
             })),
+            // Any argument: the parser accepts what the checker then rejects.
+            inner.prop_map(|x| e(ExprKind::Known(Box::new(x)))),
         ]
     })
 }

@@ -542,6 +542,9 @@ pub enum ExprKind {
         base: Box<Expr>,
         field: Ident,
     },
+    /// `known(task.lift)`: whether a fact is known; never itself unknown. Written like a call
+    /// with one argument; the checker requires the argument to name a fact (`ENTITY.SLOT`).
+    Known(Box<Expr>),
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -800,6 +803,7 @@ impl StripSpans for ExprKind {
                 base.strip_spans();
                 field.strip_spans();
             }
+            ExprKind::Known(arg) => arg.strip_spans(),
         }
     }
 }

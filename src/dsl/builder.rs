@@ -14,6 +14,9 @@ use super::source::FileId;
 /// Deepest expression tree the parser builds. Deeper input is reported, not built.
 pub const MAX_EXPR_DEPTH: usize = 256;
 
+/// The name of the special form `known(ENTITY.SLOT)`.
+pub const KNOWN: &str = "known";
+
 /// The item could not be built; its diagnostic was recorded.
 #[derive(Debug)]
 pub struct Abort;
@@ -995,17 +998,61 @@ impl<'t> Builder<'t> {
                     _ => {}
                 }
             }
+            let func = func.unwrap_or_else(|| dummy_ident(span));
+            if func.name == KNOWN {
+                return self.known(args, span, depth);
+            }
             Built::node(
                 Expr {
-                    kind: ExprKind::Call {
-                        func: func.unwrap_or_else(|| dummy_ident(span)),
-                        args,
-                    },
+                    kind: ExprKind::Call { func, args },
                     span,
                 },
                 depth + 1,
             )
         })
+    }
+
+    /// `known(ENTITY.SLOT)`, a special form written as a call: it takes exactly one
+    /// positional argument (what the argument may be is the checker's business).
+    fn known(&mut self, args: Vec<Arg>, span: Span, depth: usize) -> BResult<Built> {
+        let mut args = args.into_iter();
+        match (args.next(), args.next()) {
+            (Some(arg), None) if arg.name.is_none() => Ok(Built::node(
+                Expr {
+                    kind: ExprKind::Known(Box::new(arg.value)),
+                    span,
+                },
+                depth + 1,
+            )),
+            (Some(arg), None) => {
+                let at = arg.name.map_or(arg.span, |n| n.span);
+                self.error(
+                    code::ARGUMENTS,
+                    at,
+                    "`known` takes no argument names: write `known(ENTITY.SLOT)`",
+                    "remove the name",
+                );
+                Err(Abort)
+            }
+            (None, _) => {
+                self.error(
+                    code::ARGUMENTS,
+                    span,
+                    "`known` needs the fact to test: `known(ENTITY.SLOT)`",
+                    "no argument",
+                );
+                Err(Abort)
+            }
+            (Some(_), Some(second)) => {
+                self.error(
+                    code::ARGUMENTS,
+                    second.span,
+                    "`known` tests one fact: write `known(a.b) and known(c.d)` for several",
+                    "one too many",
+                );
+                Err(Abort)
+            }
+        }
     }
 
     fn quantity(&mut self, p: Pair<'_, Rule>) -> ExprKind {

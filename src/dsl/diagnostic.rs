@@ -75,6 +75,8 @@ pub mod code {
     pub const WRONG_PLACE: &str = "E0123";
     /// A second object or task in one problem.
     pub const ONE_PER_PROBLEM: &str = "E0124";
+    /// `known(...)` whose argument does not name a fact: `known(object)`, `known(x > 1)`.
+    pub const KNOWN_ARGUMENT: &str = "E0125";
 
     /// Operands or a value of the wrong dimension: `object.mass > 5 mm`.
     pub const DIMENSION: &str = "E0201";

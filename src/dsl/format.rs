@@ -815,6 +815,7 @@ fn expr(s: &mut String, e: &Expr) {
             let bare = matches!(
                 base.kind,
                 ExprKind::Call { .. }
+                    | ExprKind::Known(_)
                     | ExprKind::List(_)
                     | ExprKind::Member { .. }
                     | ExprKind::Str(_)
@@ -823,6 +824,11 @@ fn expr(s: &mut String, e: &Expr) {
             operand(s, base, !bare);
             s.push('.');
             s.push_str(&field.name);
+        }
+        ExprKind::Known(arg) => {
+            s.push_str("known(");
+            expr(s, arg);
+            s.push(')');
         }
     }
 }

@@ -166,6 +166,11 @@ pub(crate) enum CExpr {
         /// The parameter name of each given argument, for the trace.
         text: Name,
     },
+    /// `known(task.lift)`: true when the fact (a `Fact` or an entity's `Member`) is known.
+    Known {
+        fact: Box<CExpr>,
+        text: Name,
+    },
 }
 
 /// What a rule's conditions read, for the index: a change to a matching fact re-evaluates it.
@@ -512,7 +517,9 @@ fn forget_unknown_slots(e: &mut CExpr, known: &Interner) {
             forget_unknown_slots(a, known);
             forget_unknown_slots(b, known);
         }
-        CExpr::Neg(a) | CExpr::Not(a) => forget_unknown_slots(a, known),
+        CExpr::Neg(a) | CExpr::Not(a) | CExpr::Known { fact: a, .. } => {
+            forget_unknown_slots(a, known)
+        }
         CExpr::Call { params, rest, .. } => {
             params
                 .iter_mut()
@@ -1117,6 +1124,24 @@ impl RuleCompiler<'_, '_, '_> {
                 CExpr::Member {
                     base: Box::new(b),
                     field: f,
+                    text: Name::from(expr_text(expr).as_str()),
+                }
+            }
+            ExprKind::Known(arg) => {
+                // Compiled as a read, so the rule is indexed by the slot: deriving it later
+                // re-evaluates the rule.
+                let fact = self.expr(arg);
+                if !matches!(fact, CExpr::Fact { .. } | CExpr::Member { .. }) {
+                    self.err(
+                        arg.span,
+                        format!(
+                            "`known` needs a fact (`ENTITY.SLOT`), not `{}`",
+                            expr_text(arg)
+                        ),
+                    );
+                }
+                CExpr::Known {
+                    fact: Box::new(fact),
                     text: Name::from(expr_text(expr).as_str()),
                 }
             }

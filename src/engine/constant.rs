@@ -124,5 +124,6 @@ pub fn constant(e: &Expr, taxonomies: &Taxonomies) -> Result<Value, ConstError> 
             format!("`{}(...)` is not a value here", func.name),
         ),
         ExprKind::Member { field, .. } => fail(field.span, "not a constant"),
+        ExprKind::Known(_) => fail(e.span, "`known(...)` tests a fact: it is not a value here"),
     }
 }

@@ -145,6 +145,13 @@ impl Evaluator<'_, '_> {
                     )),
                 }
             }
+            // Never itself unknown: an unknown fact makes it false. Other failures (a type
+            // error in the entity's place) still propagate.
+            CExpr::Known { fact, .. } => match self.eval(fact) {
+                Ok(_) => Ok(Value::Bool(true)),
+                Err(Missing::Unknown(_)) => Ok(Value::Bool(false)),
+                Err(m) => Err(m),
+            },
             CExpr::List(xs) => {
                 let mut out = Vec::with_capacity(xs.len());
                 for x in xs {
@@ -404,6 +411,15 @@ impl Evaluator<'_, '_> {
             CExpr::Or(a, b) => FailureDetail::NoneHolds {
                 parts: vec![self.diagnose_inner(a, text), self.diagnose_inner(b, text)],
             },
+            // The fact it tests was not known: say which.
+            CExpr::Known { fact, text } => match self.eval(fact) {
+                Err(Missing::Unknown(what)) => FailureDetail::Unknown { what },
+                Err(m) => m.detail(),
+                Ok(_) => FailureDetail::IsFalse {
+                    expr: text.clone(),
+                    actual: Value::Bool(true),
+                },
+            },
             CExpr::Not(a) => FailureDetail::Negation {
                 expr: describe(a).unwrap_or_else(|| Name::from(text.trim_start_matches("not "))),
             },
@@ -421,9 +437,10 @@ impl Evaluator<'_, '_> {
 /// The text of an expression that carries one.
 fn describe(e: &CExpr) -> Option<Name> {
     match e {
-        CExpr::Fact { text, .. } | CExpr::Member { text, .. } | CExpr::Call { text, .. } => {
-            Some(text.clone())
-        }
+        CExpr::Fact { text, .. }
+        | CExpr::Member { text, .. }
+        | CExpr::Call { text, .. }
+        | CExpr::Known { text, .. } => Some(text.clone()),
         CExpr::Cmp {
             op,
             lhs_text,

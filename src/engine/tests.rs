@@ -1046,3 +1046,145 @@ fn a_session_continues_after_a_new_fact() {
     assert_eq!(&*third.chosen.as_ref().unwrap().node.node, "power_sphere");
     assert!(third.ranked_grasp("tripod").unwrap().excluded);
 }
+
+// ---------------------------------------------------------------------------------------------
+// `known(ENTITY.SLOT)`
+
+fn known(e: Expr) -> Expr {
+    ex(ExprKind::Known(Box::new(e)))
+}
+
+#[test]
+fn known_tests_whether_a_fact_exists() {
+    let prog = compile(vec![
+        // "When the task does not say whether the part must be lifted, assume it must."
+        rule("assume_lift")
+            .when(not(known(p("task.lift"))))
+            .derive("task.lift", ex(ExprKind::Bool(true))),
+        rule("lift_is_stated")
+            .when(known(p("task.lift")))
+            .note("stated"),
+        rule("lifted").when(p("task.lift")).suggest("t.power", 0.4),
+    ]);
+    // Not stated: assumed, and the rule reading it fires on the assumption.
+    let inf = infer(&prog, &input(&[("task", "force", sym("low"))]));
+    assert!(inf.fired("assume_lift"));
+    assert_eq!(inf.fact("task.lift").unwrap().text(), "true");
+    assert!(inf.fired("lifted"));
+    // Stated false: nothing assumed, and the negation says why it did not hold.
+    let inf = infer(&prog, &input(&[("task", "lift", Value::Bool(false))]));
+    assert!(!inf.fired("assume_lift"));
+    assert!(inf.fired("lift_is_stated"));
+    assert!(!inf.fired("lifted"));
+    assert_eq!(inf.fact("task.lift").unwrap().text(), "false");
+    let fail = inf.trace.rule("assume_lift").unwrap().last_failure.clone();
+    assert_eq!(fail.unwrap().detail.to_string(), "known(task.lift) holds");
+}
+
+#[test]
+fn known_is_never_unknown_and_why_not_names_the_fact() {
+    let prog = compile(vec![
+        rule("needs_the_force")
+            .when(known(p("task.force")))
+            .suggest("t.precision", 0.5),
+        // Kleene logic would leave `task.force == high or ...` unknown; `known` is false.
+        rule("force_or_unstated")
+            .when(b(
+                BinaryOp::Or,
+                not(known(p("task.force"))),
+                b(BinaryOp::Eq, p("task.force"), p("high")),
+            ))
+            .note("either"),
+    ]);
+    let inf = infer(&prog, &input(&[("object", "mass", kg(1.0))]));
+    assert!(!inf.fired("needs_the_force"));
+    assert!(inf.fired("force_or_unstated"));
+    let fail = inf
+        .trace
+        .rule("needs_the_force")
+        .unwrap()
+        .last_failure
+        .clone();
+    assert_eq!(
+        fail.clone().unwrap().detail,
+        FailureDetail::Unknown {
+            what: "task.force".into()
+        }
+    );
+    assert_eq!(fail.unwrap().text.as_ref(), "known(task.force)");
+    // Why-not on the node the rule supports says the fact was not known.
+    let wn = inf.why_not("t.precision").unwrap().to_string();
+    assert!(wn.contains("task.force is not known"), "{wn}");
+    // Known: fires; the explanation shows the fact it read.
+    let inf = infer(&prog, &input(&[("task", "force", sym("low"))]));
+    assert!(inf.fired("needs_the_force"));
+    let f = &inf.trace.firings[0];
+    assert!(
+        f.matched
+            .iter()
+            .any(|m| m.fact() == "task.force" && m.text() == "low")
+    );
+}
+
+#[test]
+fn known_indexes_the_rule_by_its_slot() {
+    let prog = compile(vec![
+        rule("b_from_a")
+            .when(p("object.a"))
+            .derive("object.b", ex(ExprKind::Bool(true))),
+        rule("once_b_is_known").when(known(p("object.b"))).note("b"),
+    ]);
+    let index = super::compile::index_by_name(&prog);
+    assert_eq!(
+        index.get("object.b"),
+        Some(&vec!["once_b_is_known".to_string()])
+    );
+    let inf = infer(&prog, &input(&[("object", "a", Value::Bool(true))]));
+    // Evaluated at the start (b not known, so false) and again when b was derived.
+    assert!(inf.fired("once_b_is_known"));
+    assert_eq!(inf.trace.rule("once_b_is_known").unwrap().evaluations, 2);
+}
+
+#[test]
+fn known_inside_exists() {
+    let prog = compile(vec![
+        rule("measured_obstacle")
+            .exists(false, "obstacle", Some("o"), Some(known(p("o.height"))))
+            .note("measured"),
+        rule("unmeasured_obstacle")
+            .exists(
+                false,
+                "obstacle",
+                Some("o"),
+                Some(not(known(p("o.height")))),
+            )
+            .note("unmeasured"),
+    ]);
+    let mut inp = input(&[("object", "mass", kg(1.0))]);
+    inp.entity("obstacle", "wall")
+        .set("width", mm(10.0), given());
+    let inf = infer(&prog, &inp);
+    assert!(!inf.fired("measured_obstacle"));
+    assert!(inf.fired("unmeasured_obstacle"));
+    let fail = inf
+        .trace
+        .rule("measured_obstacle")
+        .unwrap()
+        .last_failure
+        .clone();
+    assert_eq!(
+        fail.unwrap().detail.to_string(),
+        "no obstacle has known(o.height) (1 checked)"
+    );
+    inp.entity("obstacle", "wall")
+        .set("height", mm(300.0), given());
+    let inf = infer(&prog, &inp);
+    assert!(inf.fired("measured_obstacle"));
+    assert!(!inf.fired("unmeasured_obstacle"));
+}
+
+#[test]
+fn known_of_something_that_is_not_a_fact_does_not_compile() {
+    let err = try_compile(vec![rule("bad").when(known(p("t.power"))).note("x")]).unwrap_err();
+    assert!(err[0].message.contains("`known` needs a fact"), "{err:?}");
+}

@@ -72,6 +72,7 @@ pub fn expr_text(e: &Expr) -> String {
             format!("{}({})", func.name, a.join(", "))
         }
         ExprKind::Member { base, field } => format!("{}.{}", wrap(base, 9), field.name),
+        ExprKind::Known(arg) => format!("known({})", expr_text(arg)),
     }
 }
 

@@ -493,7 +493,44 @@ impl<'a> Infer<'a> {
                 let b = self.expr(base, scope);
                 self.field(&b, field, e.span)
             }
+            ExprKind::Known(arg) => self.known(arg, scope),
         }
+    }
+
+    /// `known(ENTITY.SLOT)`: the argument must name one fact of an entity (a problem entity,
+    /// `planner`, or an entity bound by `exists`); its slot is checked as any read is.
+    fn known(&mut self, arg: &Expr, scope: &mut Scope) -> Inferred {
+        // A head that names nothing is reported as an unknown name, not here too.
+        let head_is_entity = |scope: &mut Scope, p: &Path| {
+            let Some(head) = p.segments.first() else {
+                return false;
+            };
+            match scope.find(&head.name) {
+                Some(v) => matches!(v.ty, Ty::Entity(_) | Ty::Any),
+                None => !self.sy.taxonomies.contains_key(&head.name),
+            }
+        };
+        let fact = match &arg.kind {
+            ExprKind::Path(p) => p.segments.len() == 2 && head_is_entity(scope, p),
+            _ => false,
+        };
+        // What is inside is checked either way: an unknown slot gets its "did you mean".
+        self.expr(arg, scope);
+        if !fact {
+            let d = Diagnostic::at(
+                Severity::Error,
+                code::KNOWN_ARGUMENT,
+                self.file,
+                arg.span,
+                "`known` tests whether a fact is known: its argument must name one",
+                "not a fact (`ENTITY.SLOT`)",
+            )
+            .with_note(
+                "write `known(task.lift)`, or `known(o.height)` for an entity bound by `exists`",
+            );
+            self.push(d);
+        }
+        Inferred::of(Ty::Bool)
     }
 
     fn number(&mut self, value: f64, unit: Option<&UnitExpr>) -> Inferred {

@@ -265,7 +265,7 @@ pub fn is_entity_word(w: &str) -> bool {
 /// The type of a derived value when it is a literal (otherwise not known before checking).
 fn literal_type(e: &Expr) -> Ty {
     match &e.kind {
-        ExprKind::Bool(_) => Ty::Bool,
+        ExprKind::Bool(_) | ExprKind::Known(_) => Ty::Bool,
         ExprKind::Str(_) => Ty::Str,
         ExprKind::Number { unit: None, .. } => Ty::Quantity(crate::units::Dim::DIMENSIONLESS),
         ExprKind::Number { unit: Some(u), .. } => {
