@@ -12,6 +12,10 @@ use serde::{Serialize, Serializer};
 /// Standard gravity used throughout. DOMAIN.md's closed-form grip forces use 9.81 m/s^2.
 pub const GRAVITY: f64 = 9.81;
 
+/// The standard acceleration of gravity g_n (ISO 80000-3), exact: the unit `gn` of the language.
+/// The mechanics keep [`GRAVITY`], the rounded value DOMAIN.md's closed forms use.
+pub const STANDARD_GRAVITY: f64 = 9.806_65;
+
 /// Exponents of the base dimensions: length (m), mass (kg), time (s), angle (rad).
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Default, PartialOrd, Ord)]
 pub struct Dim {
@@ -215,6 +219,9 @@ pub const UNITS: &[UnitDef] = &[
     u("s", Dim::TIME, 1.0),
     u("min", Dim::TIME, 60.0),
     u("h", Dim::TIME, 3600.0),
+    // Standard acceleration of gravity, g_n of ISO 80000-3 (exact by definition); `g` is the
+    // gram. Values are never displayed in it (see `display_unit`).
+    u("gn", Dim::ACCELERATION, STANDARD_GRAVITY),
     u("rad", Dim::ANGLE, 1.0),
     u("deg", Dim::ANGLE, std::f64::consts::PI / 180.0),
     u("Pa", Dim::PRESSURE, 1.0),
@@ -646,6 +653,8 @@ mod tests {
             (1.0, "h", 3600.0, Dim::TIME),
             (180.0, "deg", std::f64::consts::PI, Dim::ANGLE),
             (9.81, "m/s^2", 9.81, Dim::ACCELERATION),
+            (1.0, "gn", 9.806_65, Dim::ACCELERATION),
+            (2.0, "gn", 19.6133, Dim::ACCELERATION),
             (1.0, "N*mm", 1e-3, Dim::TORQUE),
             (2.0, "kPa", 2000.0, Dim::PRESSURE),
             (1.0, "mm^2", 1e-6, Dim::AREA),
@@ -720,6 +729,27 @@ mod tests {
         assert_eq!((f * a).dim, Dim::TORQUE);
         assert_eq!((f / m).dim, Dim::ACCELERATION);
         assert_eq!((-a).value, -0.1);
+    }
+
+    #[test]
+    fn standard_gravity_is_exact_and_never_displayed() {
+        let g = Quantity::with_unit(1.0, "gn").unwrap();
+        assert_eq!(g.value, 9.806_65);
+        assert_eq!(g.dim, Dim::ACCELERATION);
+        // `g` is still the gram.
+        assert_eq!(Quantity::with_unit(1.0, "g").unwrap().dim, Dim::MASS);
+        // mass * (a + 1 gn) is a force: 2 kg * (0.5 m/s^2 + 1 gn) = 20.6133 N.
+        let a = Quantity::with_unit(0.5, "m/s^2").unwrap();
+        let f = Quantity::kilograms(2.0) * a.checked_add(g).unwrap();
+        assert_eq!(f.dim, Dim::FORCE);
+        assert!((f.value - 20.6133).abs() < 1e-12);
+        // Accelerations print in m/s^2, whatever unit they were written in.
+        assert_eq!(g.to_string(), "9.807 m/s^2");
+        assert_eq!(
+            Quantity::with_unit(3.0, "gn").unwrap().to_string(),
+            "29.42 m/s^2"
+        );
+        assert_eq!(g.in_unit("gn"), Some(1.0));
     }
 
     #[test]

@@ -580,3 +580,30 @@ fn known_takes_one_fact() {
         );
     }
 }
+
+#[test]
+fn standard_gravity_makes_forces() {
+    let env = CheckEnv::new();
+    assert!(rule_codes("  object.mass * (2 m/s^2 + 1 gn) > 10 N", &env).is_empty());
+    assert!(rule_codes("  object.mass * 1 gn < 235 N", &env).is_empty());
+    assert_eq!(
+        rule_codes("  object.mass * 1 gn > 5 mm", &env),
+        vec![code::DIMENSION]
+    );
+    assert_eq!(
+        rule_codes("  object.width + 1 gn > 5 mm", &env),
+        vec![code::DIMENSION]
+    );
+    // `g` is the gram: a mass times a mass is no force.
+    assert_eq!(
+        rule_codes("  object.mass * 1 g > 5 N", &env),
+        vec![code::DIMENSION]
+    );
+    let r = rule("  object.mass * 1 gnn > 5 N");
+    let (map, diags, _) = check(&[("a.tax", TAX), ("s.facts", SLOTS), ("r.rules", &r)], &env);
+    assert_eq!(
+        diags.iter().map(|d| d.code).collect::<Vec<_>>(),
+        vec![code::UNKNOWN_UNIT]
+    );
+    assert!(render_plain(&diags, &map).contains("did you mean `gn`?"));
+}

@@ -162,6 +162,11 @@ fn numbers_and_units() {
         ("5 in xs", "(in 5 xs)"),
         ("5 mm*2", "(* 5[mm] 2)"),
         ("5 mmm", "5[mmm]"),
+        ("1 gn", "1[gn]"),
+        (
+            "object.mass * (task.acceleration + 1 gn)",
+            "(* object.mass (+ task.acceleration 1[gn]))",
+        ),
     ];
     for (text, want) in cases {
         assert_eq!(ex(text), want, "{text}");

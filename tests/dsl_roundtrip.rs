@@ -94,7 +94,9 @@ fn number() -> impl Strategy<Value = f64> {
 fn unit() -> impl Strategy<Value = UnitExpr> {
     prop::collection::vec(
         (
-            prop::sample::select(vec!["mm", "m", "kg", "s", "N", "deg", "%", "mmm", "inch"]),
+            prop::sample::select(vec![
+                "mm", "m", "kg", "s", "N", "deg", "%", "mmm", "inch", "gn",
+            ]),
             -3i8..=3,
         ),
         1..4,

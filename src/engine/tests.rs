@@ -1188,3 +1188,35 @@ fn known_of_something_that_is_not_a_fact_does_not_compile() {
     let err = try_compile(vec![rule("bad").when(known(p("t.power"))).note("x")]).unwrap_err();
     assert!(err[0].message.contains("`known` needs a fact"), "{err:?}");
 }
+
+#[test]
+fn standard_gravity_in_a_rule() {
+    // 2 kg held while accelerating at 0.5 m/s^2 weighs 2 * (0.5 + 9.80665) = 20.6133 N.
+    let load = b(
+        BinaryOp::Mul,
+        p("object.mass"),
+        b(BinaryOp::Add, p("task.acceleration"), u(1.0, "gn")),
+    );
+    let prog = compile(vec![
+        rule("over_20_n")
+            .when(b(BinaryOp::Gt, load.clone(), u(20.0, "N")))
+            .note("heavy"),
+        rule("over_21_n")
+            .when(b(BinaryOp::Gt, load, u(21.0, "N")))
+            .note("heavier"),
+    ]);
+    let acc = Value::Quantity(Quantity::with_unit(0.5, "m/s^2").unwrap());
+    let inf = infer(
+        &prog,
+        &input(&[("object", "mass", kg(2.0)), ("task", "acceleration", acc)]),
+    );
+    assert!(inf.fired("over_20_n"));
+    assert!(!inf.fired("over_21_n"));
+    let fail = inf.trace.rule("over_21_n").unwrap().last_failure.clone();
+    let text = fail.unwrap().detail.to_string();
+    // Printed in newtons, and the rule's text keeps the unit as written.
+    assert!(
+        text.starts_with("object.mass * (task.acceleration + 1 gn) is 20.61 N"),
+        "{text}"
+    );
+}
