@@ -607,3 +607,63 @@ fn standard_gravity_makes_forces() {
     );
     assert!(render_plain(&diags, &map).contains("did you mean `gn`?"));
 }
+
+#[test]
+fn list_indexes() {
+    let env = CheckEnv::new();
+    // The item's type is the list's element type.
+    assert!(rule_codes("  hand.realises[0] == t.pinch", &env).is_empty());
+    assert!(rule_codes("  [1 mm, 2 mm][1] < object.width", &env).is_empty());
+    assert!(rule_codes("  w = [object.width, 1 mm]\n  w[1] > 0", &env).is_empty());
+    assert!(rule_codes("  [[1, 2]][0][1] == 2", &env).is_empty());
+    assert!(rule_codes("  hand.realises[1 + 1] == t.pinch", &env).is_empty());
+    assert_eq!(
+        rule_codes("  hand.realises[0] > 1 mm", &env),
+        vec![code::TYPE]
+    );
+    // The item of a list written out is that item, nested lists too.
+    assert_eq!(
+        rule_codes("  [[1 mm], [2 mm]][1][0] > 1 kg", &env),
+        vec![code::DIMENSION]
+    );
+    // The index: a dimensionless whole number from 0.
+    assert_eq!(
+        rule_codes("  hand.realises[1 mm] == t.pinch", &env),
+        vec![code::DIMENSION]
+    );
+    assert_eq!(
+        rule_codes("  hand.realises[task.force] == t.pinch", &env),
+        vec![code::TYPE]
+    );
+    assert_eq!(
+        rule_codes("  hand.realises[50%] == t.pinch", &env),
+        vec![code::INDEX_NOT_WHOLE]
+    );
+    assert_eq!(
+        rule_codes("  hand.realises[-1] == t.pinch", &env),
+        vec![code::INDEX_RANGE]
+    );
+    // Out of range only where the list is written out; a fact's length is known at run time.
+    assert!(rule_codes("  hand.realises[100] == t.pinch", &env).is_empty());
+    assert_eq!(
+        rule_codes("  [1, 2][2] == 1", &env),
+        vec![code::INDEX_RANGE]
+    );
+    assert_eq!(rule_codes("  [][0] == 1", &env), vec![code::INDEX_RANGE]);
+    // Only lists are indexed.
+    assert_eq!(
+        rule_codes("  hand.opening[0] > 1 mm", &env),
+        vec![code::TYPE]
+    );
+    assert_eq!(
+        rule_codes("  object.mass[0] > 1 kg", &env),
+        vec![code::TYPE]
+    );
+    // The index's span.
+    let r = rule("  [1, 2][1.5] == 1");
+    let (map, diags, _) = check(&[("a.tax", TAX), ("s.facts", SLOTS), ("r.rules", &r)], &env);
+    let l = &diags[0].labels[0];
+    assert_eq!(&map.text(l.file)[l.span.start..l.span.end], "1.5");
+    // Inside `exists ... where`.
+    assert!(rule_codes("  exists obstacle o where o.size[2] > 1 mm", &env).is_empty());
+}

@@ -79,6 +79,7 @@ fn sx(e: &Expr) -> String {
         }
         ExprKind::Member { base, field } => format!("(. {} {})", sx(base), field.name),
         ExprKind::Known(arg) => format!("(known {})", sx(arg)),
+        ExprKind::Index { base, index } => format!("([] {} {})", sx(base), sx(index)),
     }
 }
 
@@ -697,4 +698,50 @@ fn known_is_a_special_form() {
             ..
         })
     ));
+}
+
+#[test]
+fn list_indexing_is_postfix() {
+    let cases = [
+        ("hand.palm[0]", "([] hand.palm 0)"),
+        ("a.b[0]", "([] a.b 0)"),
+        ("f(x)[1]", "([] f(x) 1)"),
+        ("[[1, 2]][0][1]", "([] ([] [[1 2]] 0) 1)"),
+        ("[ [1,2] ][0][1]", "([] ([] [[1 2]] 0) 1)"),
+        ("a[0].b", "(. ([] a 0) b)"),
+        ("a[0].b.c[1]", "([] (. (. ([] a 0) b) c) 1)"),
+        ("a[i + 1]", "([] a (+ i 1))"),
+        ("a[ 0 ]", "([] a 0)"),
+        ("(a + b)[0]", "([] (+ a b) 0)"),
+        ("-a[0]", "(- ([] a 0))"),
+        ("not a[0]", "(not ([] a 0))"),
+        ("a[0] * b[1]", "(* ([] a 0) ([] b 1))"),
+        ("x in a[0]", "(in x ([] a 0))"),
+        ("5 mm[0]", "([] 5[mm] 0)"),
+        ("known(a.b)[0]", "([] (known a.b) 0)"),
+        ("a[b[0]]", "([] a ([] b 0))"),
+    ];
+    for (text, want) in cases {
+        assert_eq!(ex(text), want, "{text}");
+    }
+    // No space before `[`: a line that starts with a list is the next condition, not an index
+    // of the line before (as `count (x)` is not a call).
+    let Item::Rule(r) =
+        one_item("rule r \"x (test)\"\nwhen\n  object.mass\n  [a, b] == x\nthen\nend\n")
+    else {
+        panic!("not a rule");
+    };
+    assert_eq!(r.conditions.len(), 2);
+    // An index needs an expression and its `]`.
+    assert!(codes("rule r \"x (test)\" when a[] == 1 then end").contains(&code::SYNTAX));
+    assert!(codes("rule r \"x (test)\" when a[0 == 1 then end").contains(&code::SYNTAX));
+}
+
+#[test]
+fn long_index_chains_are_too_deep_not_a_crash() {
+    let text = format!(
+        "rule r \"x (test)\" when a{} == 1 then end",
+        "[0]".repeat(5000)
+    );
+    assert!(codes(&text).contains(&code::TOO_DEEP));
 }

@@ -191,7 +191,11 @@ fn expr() -> impl Strategy<Value = Expr> {
                 field: id(&f)
             })),
             // Any argument: the parser accepts what the checker then rejects.
-            inner.prop_map(|x| e(ExprKind::Known(Box::new(x)))),
+            inner.clone().prop_map(|x| e(ExprKind::Known(Box::new(x)))),
+            (inner.clone(), inner).prop_map(|(b, i)| e(ExprKind::Index {
+                base: Box::new(b),
+                index: Box::new(i)
+            })),
         ]
     })
 }

@@ -545,6 +545,12 @@ pub enum ExprKind {
     /// `known(task.lift)`: whether a fact is known; never itself unknown. Written like a call
     /// with one argument; the checker requires the argument to name a fact (`ENTITY.SLOT`).
     Known(Box<Expr>),
+    /// `hand.palm[0]`, `f(x)[1]`, `[[1, 2]][0][1]`: the element of a list at a 0-based index
+    /// (a dimensionless whole number). Out of range, negative or fractional, it is unknown.
+    Index {
+        base: Box<Expr>,
+        index: Box<Expr>,
+    },
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -804,6 +810,10 @@ impl StripSpans for ExprKind {
                 field.strip_spans();
             }
             ExprKind::Known(arg) => arg.strip_spans(),
+            ExprKind::Index { base, index } => {
+                base.strip_spans();
+                index.strip_spans();
+            }
         }
     }
 }

@@ -877,6 +877,35 @@ impl<'t> Builder<'t> {
         };
         let mut b = self.primary(first, rec)?;
         for m in inner {
+            if m.as_rule() == Rule::index {
+                let span = b.e.span.to(self.span(&m));
+                let brackets = self.span(&m);
+                let Some(q) = m.into_inner().find(|q| q.as_rule() == Rule::expr) else {
+                    self.error(
+                        code::SYNTAX,
+                        brackets,
+                        "expected an index between `[` and `]`",
+                        "empty index",
+                    );
+                    return Err(Abort);
+                };
+                let i = self.expr_built(q, rec + 1)?;
+                let depth = b.depth.max(i.depth) + 1;
+                if depth > MAX_EXPR_DEPTH {
+                    return Err(self.too_deep(span));
+                }
+                b = Built::node(
+                    Expr {
+                        kind: ExprKind::Index {
+                            base: Box::new(b.e),
+                            index: Box::new(i.e),
+                        },
+                        span,
+                    },
+                    depth,
+                );
+                continue;
+            }
             let Some(w) = m.clone().into_inner().next() else {
                 continue;
             };

@@ -95,6 +95,10 @@ pub mod code {
     pub const NOT_ONE_OF: &str = "E0303";
     /// `expect top 0 contains ...`, a negative friction coefficient, an empty range.
     pub const VALUE_RANGE: &str = "E0304";
+    /// A list index that is not a whole number: `xs[1.5]`, `xs[50%]`.
+    pub const INDEX_NOT_WHOLE: &str = "E0305";
+    /// A list index out of range: negative, or past the end of a list written out.
+    pub const INDEX_RANGE: &str = "E0306";
 
     /// A rule without a rationale.
     pub const NO_RATIONALE: &str = "W0001";

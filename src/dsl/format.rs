@@ -816,6 +816,7 @@ fn expr(s: &mut String, e: &Expr) {
                 base.kind,
                 ExprKind::Call { .. }
                     | ExprKind::Known(_)
+                    | ExprKind::Index { .. }
                     | ExprKind::List(_)
                     | ExprKind::Member { .. }
                     | ExprKind::Str(_)
@@ -829,6 +830,13 @@ fn expr(s: &mut String, e: &Expr) {
             s.push_str("known(");
             expr(s, arg);
             s.push(')');
+        }
+        // Postfix, as tight as a member: only an operator expression needs parentheses.
+        ExprKind::Index { base, index } => {
+            operand(s, base, prec(base) < 9);
+            s.push('[');
+            expr(s, index);
+            s.push(']');
         }
     }
 }

@@ -171,6 +171,12 @@ pub(crate) enum CExpr {
         fact: Box<CExpr>,
         text: Name,
     },
+    /// `hand.palm[0]`: a list's item; unknown when the index is not one of its positions.
+    Index {
+        base: Box<CExpr>,
+        index: Box<CExpr>,
+        text: Name,
+    },
 }
 
 /// What a rule's conditions read, for the index: a change to a matching fact re-evaluates it.
@@ -509,6 +515,9 @@ fn forget_unknown_slots(e: &mut CExpr, known: &Interner) {
         }
         CExpr::List(xs) => xs.iter_mut().for_each(|x| forget_unknown_slots(x, known)),
         CExpr::Range(a, b)
+        | CExpr::Index {
+            base: a, index: b, ..
+        }
         | CExpr::And(a, b)
         | CExpr::Or(a, b)
         | CExpr::Cmp { lhs: a, rhs: b, .. }
@@ -1145,6 +1154,11 @@ impl RuleCompiler<'_, '_, '_> {
                     text: Name::from(expr_text(expr).as_str()),
                 }
             }
+            ExprKind::Index { base, index } => CExpr::Index {
+                base: Box::new(self.expr(base)),
+                index: Box::new(self.expr(index)),
+                text: Name::from(expr_text(expr).as_str()),
+            },
         }
     }
 

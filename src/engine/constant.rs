@@ -125,5 +125,13 @@ pub fn constant(e: &Expr, taxonomies: &Taxonomies) -> Result<Value, ConstError> 
         ),
         ExprKind::Member { field, .. } => fail(field.span, "not a constant"),
         ExprKind::Known(_) => fail(e.span, "`known(...)` tests a fact: it is not a value here"),
+        ExprKind::Index { base, index } => {
+            let list = constant(base, taxonomies)?;
+            let i = constant(index, taxonomies)?;
+            super::eval::element(&list, &i).map_err(|message| ConstError {
+                span: index.span,
+                message,
+            })
+        }
     }
 }

@@ -23,6 +23,8 @@ pub(crate) enum Missing {
     Builtin { name: String, message: String },
     /// A type or arithmetic error (the checker should have caught most of these).
     Error(String),
+    /// A value that does not exist, and why: `hand.palm[3]` of a list of three.
+    Undefined { what: Name, why: String },
 }
 
 impl Missing {
@@ -33,6 +35,9 @@ impl Missing {
                 message: format!("{name}: {message}"),
             },
             Missing::Error(m) => FailureDetail::Error { message: m.clone() },
+            Missing::Undefined { .. } => FailureDetail::Error {
+                message: self.message(),
+            },
         }
     }
 
@@ -41,6 +46,7 @@ impl Missing {
             Missing::Unknown(what) => format!("{what} is not known"),
             Missing::Builtin { name, message } => format!("{name}: {message}"),
             Missing::Error(m) => m.clone(),
+            Missing::Undefined { what, why } => format!("{what} is not known: {why}"),
         }
     }
 }
@@ -152,6 +158,23 @@ impl Evaluator<'_, '_> {
                 Err(Missing::Unknown(_)) => Ok(Value::Bool(false)),
                 Err(m) => Err(m),
             },
+            CExpr::Index { base, index, text } => {
+                let list = self.eval(base)?;
+                let i = self.eval(index)?;
+                match (&list, &i) {
+                    (Value::List(_), Value::Quantity(_)) => {
+                        element(&list, &i).map_err(|why| Missing::Undefined {
+                            what: text.clone(),
+                            why,
+                        })
+                    }
+                    _ => err(format!(
+                        "{text}: cannot index a {} with a {}",
+                        list.type_name(),
+                        i.type_name()
+                    )),
+                }
+            }
             CExpr::List(xs) => {
                 let mut out = Vec::with_capacity(xs.len());
                 for x in xs {
@@ -454,6 +477,39 @@ fn describe(e: &CExpr) -> Option<Name> {
         } => Some(Name::from(format!("{lhs_text} in {rhs_text}").as_str())),
         _ => None,
     }
+}
+
+/// The item of `list` at `index`, a dimensionless whole number from 0; otherwise why not.
+pub(crate) fn element(list: &Value, index: &Value) -> Result<Value, String> {
+    let Value::List(items) = list else {
+        return Err(format!("a {} has no items", list.type_name()));
+    };
+    let Value::Quantity(q) = index else {
+        return Err(format!("an index is a number, not a {}", index.type_name()));
+    };
+    if !q.dim.is_dimensionless() {
+        return Err(format!("an index is a plain number, not a {}", q.dim));
+    }
+    let v = q.value;
+    let shown = crate::units::format_number(v, 6);
+    if !v.is_finite() || v.fract() != 0.0 {
+        return Err(format!("index {shown} is not a whole number"));
+    }
+    if v < 0.0 {
+        return Err(format!("index {shown} is negative"));
+    }
+    let n = items.len();
+    // `v` is whole and non-negative: the conversion saturates, and a huge index is past the end.
+    usize::try_from(v as u64)
+        .ok()
+        .and_then(|k| items.get(k))
+        .cloned()
+        .ok_or_else(|| {
+            format!(
+                "index {shown} is past the end of a list of {n} item{}",
+                if n == 1 { "" } else { "s" }
+            )
+        })
 }
 
 pub(crate) fn compare(op: CmpOp, l: &Value, r: &Value) -> Result<bool, Missing> {

@@ -1220,3 +1220,144 @@ fn standard_gravity_in_a_rule() {
         "{text}"
     );
 }
+
+// ---------------------------------------------------------------------------------------------
+// List indexing
+
+fn index(base: Expr, i: Expr) -> Expr {
+    ex(ExprKind::Index {
+        base: Box::new(base),
+        index: Box::new(i),
+    })
+}
+
+fn palm_rule(i: Expr) -> R {
+    rule("wide_palm")
+        .when(b(BinaryOp::Gt, index(p("hand.palm"), i), u(80.0, "mm")))
+        .suggest("t.power", 0.5)
+}
+
+fn with_palm() -> Input {
+    input(&[(
+        "hand",
+        "palm",
+        Value::list(vec![mm(85.0), mm(105.0), mm(30.0)]),
+    )])
+}
+
+#[test]
+fn an_index_picks_the_item_from_zero() {
+    let prog = compile(vec![
+        palm_rule(n(0.0)),
+        rule("thin_palm")
+            .when(b(
+                BinaryOp::Lt,
+                index(p("hand.palm"), n(2.0)),
+                u(40.0, "mm"),
+            ))
+            .note("thin"),
+        rule("nested")
+            .when(b(
+                BinaryOp::Eq,
+                index(
+                    index(list(vec![list(vec![n(1.0), n(2.0)])]), n(0.0)),
+                    n(1.0),
+                ),
+                n(2.0),
+            ))
+            .note("nested"),
+        rule("computed_index")
+            .when(b(
+                BinaryOp::Eq,
+                index(p("hand.palm"), b(BinaryOp::Add, n(0.0), n(1.0))),
+                u(105.0, "mm"),
+            ))
+            .note("computed"),
+    ]);
+    let inf = infer(&prog, &with_palm());
+    assert!(inf.fired("wide_palm"));
+    assert!(inf.fired("thin_palm"));
+    assert!(inf.fired("nested"));
+    assert!(inf.fired("computed_index"));
+    // Indexed by the slot it reads.
+    let index = super::compile::index_by_name(&prog);
+    assert!(index["hand.palm"].contains(&"wide_palm".to_string()));
+    // A smaller first item: does not fire, and why-not gives the item's value.
+    let narrow = input(&[(
+        "hand",
+        "palm",
+        Value::list(vec![mm(75.0), mm(50.0), mm(100.0)]),
+    )]);
+    let inf = infer(&prog, &narrow);
+    assert!(!inf.fired("wide_palm"));
+    let fail = inf.trace.rule("wide_palm").unwrap().last_failure.clone();
+    assert_eq!(
+        fail.unwrap().detail.to_string(),
+        "hand.palm[0] is 75 mm, needs > 80 mm"
+    );
+}
+
+#[test]
+fn a_bad_index_is_unknown_never_a_panic() {
+    for (i, why) in [
+        (
+            n(3.0),
+            "hand.palm[3] is not known: index 3 is past the end of a list of 3 items",
+        ),
+        (n(1e300), "is past the end of a list of 3 items"),
+        (
+            minus_one(),
+            "hand.palm[-1] is not known: index -1 is negative",
+        ),
+        (
+            n(0.5),
+            "hand.palm[0.5] is not known: index 0.5 is not a whole number",
+        ),
+        (u(1.0, "mm"), "an index is a plain number, not a length"),
+    ] {
+        let prog = compile(vec![palm_rule(i)]);
+        let inf = infer(&prog, &with_palm());
+        assert!(!inf.fired("wide_palm"), "{why}");
+        let fail = inf.trace.rule("wide_palm").unwrap().last_failure.clone();
+        let text = fail.unwrap().detail.to_string();
+        assert!(text.contains(why), "{text}");
+        // Why-not on the node the rule supports says why.
+        let wn = inf.why_not("t.power").unwrap().to_string();
+        assert!(wn.contains(why), "{wn}");
+    }
+    // Unknown behaves as unknown: `unknown or true` holds.
+    let prog = compile(vec![
+        rule("either")
+            .when(b(
+                BinaryOp::Or,
+                b(BinaryOp::Gt, index(p("hand.palm"), n(7.0)), u(1.0, "mm")),
+                ex(ExprKind::Bool(true)),
+            ))
+            .note("either"),
+    ]);
+    assert!(infer(&prog, &with_palm()).fired("either"));
+    // A list that is not known leaves the item unknown.
+    let prog = compile(vec![palm_rule(n(0.0))]);
+    let inf = infer(&prog, &input(&[("hand", "kind", sym("human"))]));
+    let fail = inf.trace.rule("wide_palm").unwrap().last_failure.clone();
+    assert_eq!(fail.unwrap().detail.to_string(), "hand.palm is not known");
+}
+
+fn minus_one() -> Expr {
+    ex(ExprKind::Unary {
+        op: UnaryOp::Neg,
+        expr: Box::new(n(1.0)),
+    })
+}
+
+#[test]
+fn constant_indexes_fold_in_fact_libraries() {
+    let t = taxonomies();
+    let xs = list(vec![u(22.0, "mm"), u(38.0, "mm")]);
+    assert_eq!(
+        super::constant::constant(&index(xs.clone(), n(1.0)), &t).unwrap(),
+        mm(38.0)
+    );
+    let err = super::constant::constant(&index(xs, n(2.0)), &t).unwrap_err();
+    assert_eq!(err.message, "index 2 is past the end of a list of 2 items");
+}

@@ -73,6 +73,7 @@ pub fn expr_text(e: &Expr) -> String {
         }
         ExprKind::Member { base, field } => format!("{}.{}", wrap(base, 9), field.name),
         ExprKind::Known(arg) => format!("known({})", expr_text(arg)),
+        ExprKind::Index { base, index } => format!("{}[{}]", wrap(base, 9), expr_text(index)),
     }
 }
 

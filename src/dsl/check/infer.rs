@@ -47,6 +47,9 @@ pub struct Inferred {
     pub constant: Option<f64>,
     /// The slot it reads (`object.shape_class`), for messages about `one_of` values.
     pub slot: Option<String>,
+    /// For a list written out (`[1, 2]`), what is known of each item: the range of a constant
+    /// index is checked against it, and `[a, b][1]` is `b`.
+    pub items: Option<Vec<Inferred>>,
 }
 
 impl Inferred {
@@ -57,6 +60,7 @@ impl Inferred {
             zero: false,
             constant: None,
             slot: None,
+            items: None,
         }
     }
     fn any() -> Inferred {
@@ -417,8 +421,10 @@ impl<'a> Infer<'a> {
             ExprKind::Path(p) => self.path(p, e.span, scope),
             ExprKind::List(items) => {
                 let mut elem: Option<(Ty, Span)> = None;
+                let mut infs = Vec::with_capacity(items.len());
                 for x in items {
                     let inf = self.expr(x, scope);
+                    infs.push(inf.clone());
                     match &elem {
                         None if inf.ty != Ty::Any => elem = Some((inf.ty.clone(), x.span)),
                         Some((t, first)) if !compatible(t, &inf.ty) && !inf.zero => {
@@ -440,7 +446,10 @@ impl<'a> Infer<'a> {
                         _ => {}
                     }
                 }
-                Inferred::of(Ty::List(Box::new(elem.map_or(Ty::Any, |(t, _)| t))))
+                Inferred {
+                    items: Some(infs),
+                    ..Inferred::of(Ty::List(Box::new(elem.map_or(Ty::Any, |(t, _)| t))))
+                }
             }
             ExprKind::Range { lo, hi } => {
                 let l = self.expr(lo, scope);
@@ -494,6 +503,104 @@ impl<'a> Infer<'a> {
                 self.field(&b, field, e.span)
             }
             ExprKind::Known(arg) => self.known(arg, scope),
+            ExprKind::Index { base, index } => self.index(base, index, scope),
+        }
+    }
+
+    /// `base[index]`: a list and a dimensionless whole number, checked against the list's
+    /// length when both are written out.
+    fn index(&mut self, base: &Expr, index: &Expr, scope: &mut Scope) -> Inferred {
+        let b = self.expr(base, scope);
+        let i = self.expr(index, scope);
+        let mut at: Option<f64> = None;
+        match &i.ty {
+            Ty::Quantity(d) if d.is_dimensionless() => match i.constant {
+                Some(c) if !c.is_finite() || c.fract() != 0.0 => {
+                    let d = Diagnostic::at(
+                        Severity::Error,
+                        code::INDEX_NOT_WHOLE,
+                        self.file,
+                        index.span,
+                        format!(
+                            "a list index is a whole number, but this is {}",
+                            crate::units::format_number(c, 6)
+                        ),
+                        "not a whole number",
+                    )
+                    .with_note("items are numbered 0, 1, 2, ...");
+                    self.push(d);
+                }
+                Some(c) if c < 0.0 => {
+                    let d = Diagnostic::at(
+                        Severity::Error,
+                        code::INDEX_RANGE,
+                        self.file,
+                        index.span,
+                        format!(
+                            "list index {} is out of range: items are numbered from 0",
+                            crate::units::format_number(c, 6)
+                        ),
+                        "negative",
+                    );
+                    self.push(d);
+                }
+                c => at = c,
+            },
+            Ty::Quantity(_) => {
+                let msg = format!("a list index is a plain number, not {}", describe(&i.ty));
+                let label = format!("this is {}", describe(&i.ty));
+                self.err(code::DIMENSION, index.span, msg, label);
+            }
+            Ty::Any | Ty::SameAsArg(_) => {}
+            other => {
+                if !self.already_reported(&i) {
+                    let found = match &i.symbol {
+                        Some(sym) => format!("the symbol `{sym}`"),
+                        None => describe(other),
+                    };
+                    let msg = format!("a list index is a whole number, not {found}");
+                    self.err(code::TYPE, index.span, msg, "not a number");
+                }
+            }
+        }
+        match &b.ty {
+            Ty::List(elem) => {
+                if let (Some(items), Some(k)) = (&b.items, at) {
+                    // `at` is a whole, non-negative, finite number here.
+                    let item = usize::try_from(k as u64).ok().and_then(|k| items.get(k));
+                    if let Some(item) = item {
+                        return item.clone();
+                    }
+                    let n = items.len();
+                    let note = match n {
+                        0 => "the list is empty".to_string(),
+                        1 => "its only item is [0]".to_string(),
+                        n => format!("its items are [0] .. [{}]", n - 1),
+                    };
+                    let d = Diagnostic::at(
+                        Severity::Error,
+                        code::INDEX_RANGE,
+                        self.file,
+                        index.span,
+                        format!(
+                            "list index {} is out of range for a list of {n} item{}",
+                            crate::units::format_number(k, 6),
+                            if n == 1 { "" } else { "s" }
+                        ),
+                        "past the end",
+                    )
+                    .with_label(Label::secondary(self.file, base.span, "this list"))
+                    .with_note(note);
+                    self.push(d);
+                }
+                Inferred::of((**elem).clone())
+            }
+            Ty::Any | Ty::SameAsArg(_) => Inferred::any(),
+            other => {
+                let msg = format!("only a list can be indexed, not {}", describe(other));
+                self.err(code::TYPE, base.span, msg, "not a list");
+                Inferred::any()
+            }
         }
     }
 
