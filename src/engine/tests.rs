@@ -1070,6 +1070,20 @@ fn known_tests_whether_a_fact_exists() {
     let inf = infer(&prog, &input(&[("task", "force", sym("low"))]));
     assert!(inf.fired("assume_lift"));
     assert_eq!(inf.fact("task.lift").unwrap().text(), "true");
+    // Why: the firing shows the fact it found missing.
+    let f = inf
+        .trace
+        .firings
+        .iter()
+        .find(|f| &*f.rule == "assume_lift")
+        .unwrap();
+    assert!(
+        f.matched
+            .iter()
+            .any(|m| m.fact() == "task.lift" && m.text() == "unknown"),
+        "{:?}",
+        f.matched
+    );
     assert!(inf.fired("lifted"));
     // Stated false: nothing assumed, and the negation says why it did not hold.
     let inf = infer(&prog, &input(&[("task", "lift", Value::Bool(false))]));
