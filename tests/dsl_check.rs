@@ -517,3 +517,153 @@ fn check_is_deterministic_and_sorted() {
     sorted.sort();
     assert_eq!(positions, sorted, "{text}");
 }
+
+#[test]
+fn known_takes_one_fact() {
+    let env = CheckEnv::new();
+    // A fact of a problem entity, of `planner`, or of an entity bound by `exists`.
+    assert!(rule_codes("  not known(object.mass)", &env).is_empty());
+    assert!(rule_codes("  known(task.force) or object.fragile", &env).is_empty());
+    assert!(rule_codes("  known(planner.safety_factor)", &env).is_empty());
+    assert!(rule_codes("  exists obstacle o where known(o.height)", &env).is_empty());
+    // A truth value: it cannot be compared with a number.
+    assert_eq!(
+        rule_codes("  known(object.mass) > 1", &env),
+        vec![code::TYPE]
+    );
+    // Not a fact: an entity alone, a condition, a node, a field of a field, a bound number.
+    for arg in ["object", "object.mass > 1 kg", "t.power", "[object.mass]"] {
+        let (map, diags, _) = check(
+            &[
+                ("a.tax", TAX),
+                ("s.facts", SLOTS),
+                ("r.rules", &rule(&format!("  known({arg})"))),
+            ],
+            &env,
+        );
+        let got: Vec<&str> = diags.iter().map(|d| d.code).collect();
+        assert_eq!(got, vec![code::KNOWN_ARGUMENT], "known({arg})");
+        // At the argument's span.
+        let d = &diags[0];
+        let span = d.labels[0].span;
+        assert_eq!(&map.text(d.labels[0].file)[span.start..span.end], arg);
+        let _ = render_plain(&diags, &map);
+    }
+    assert_eq!(
+        rule_codes("  w = object.width\n  known(w.x)", &env),
+        vec![code::KNOWN_ARGUMENT, code::TYPE]
+    );
+    assert_eq!(
+        rule_codes("  known(object.task.x)", &env),
+        vec![code::KNOWN_ARGUMENT, code::UNKNOWN_SLOT]
+    );
+    // An unknown head is an unknown name, reported once.
+    assert_eq!(
+        rule_codes("  known(objetc.mass)", &env),
+        vec![code::UNKNOWN_NAME]
+    );
+    // The slot is checked, with its hint.
+    let r = rule("  not known(object.mas)");
+    let (map, diags, _) = check(&[("a.tax", TAX), ("s.facts", SLOTS), ("r.rules", &r)], &env);
+    assert_eq!(diags.len(), 1);
+    assert!(render_plain(&diags, &map).contains("did you mean `mass`?"));
+    // Wrong arity is a parse error (the form takes one positional argument).
+    for bad in [
+        "known()",
+        "known(object.mass, task.force)",
+        "known(x: object.mass)",
+    ] {
+        assert_eq!(
+            rule_codes(&format!("  {bad}"), &env),
+            vec![code::ARGUMENTS],
+            "{bad}"
+        );
+    }
+}
+
+#[test]
+fn standard_gravity_makes_forces() {
+    let env = CheckEnv::new();
+    assert!(rule_codes("  object.mass * (2 m/s^2 + 1 gn) > 10 N", &env).is_empty());
+    assert!(rule_codes("  object.mass * 1 gn < 235 N", &env).is_empty());
+    assert_eq!(
+        rule_codes("  object.mass * 1 gn > 5 mm", &env),
+        vec![code::DIMENSION]
+    );
+    assert_eq!(
+        rule_codes("  object.width + 1 gn > 5 mm", &env),
+        vec![code::DIMENSION]
+    );
+    // `g` is the gram: a mass times a mass is no force.
+    assert_eq!(
+        rule_codes("  object.mass * 1 g > 5 N", &env),
+        vec![code::DIMENSION]
+    );
+    let r = rule("  object.mass * 1 gnn > 5 N");
+    let (map, diags, _) = check(&[("a.tax", TAX), ("s.facts", SLOTS), ("r.rules", &r)], &env);
+    assert_eq!(
+        diags.iter().map(|d| d.code).collect::<Vec<_>>(),
+        vec![code::UNKNOWN_UNIT]
+    );
+    assert!(render_plain(&diags, &map).contains("did you mean `gn`?"));
+}
+
+#[test]
+fn list_indexes() {
+    let env = CheckEnv::new();
+    // The item's type is the list's element type.
+    assert!(rule_codes("  hand.realises[0] == t.pinch", &env).is_empty());
+    assert!(rule_codes("  [1 mm, 2 mm][1] < object.width", &env).is_empty());
+    assert!(rule_codes("  w = [object.width, 1 mm]\n  w[1] > 0", &env).is_empty());
+    assert!(rule_codes("  [[1, 2]][0][1] == 2", &env).is_empty());
+    assert!(rule_codes("  hand.realises[1 + 1] == t.pinch", &env).is_empty());
+    assert_eq!(
+        rule_codes("  hand.realises[0] > 1 mm", &env),
+        vec![code::TYPE]
+    );
+    // The item of a list written out is that item, nested lists too.
+    assert_eq!(
+        rule_codes("  [[1 mm], [2 mm]][1][0] > 1 kg", &env),
+        vec![code::DIMENSION]
+    );
+    // The index: a dimensionless whole number from 0.
+    assert_eq!(
+        rule_codes("  hand.realises[1 mm] == t.pinch", &env),
+        vec![code::DIMENSION]
+    );
+    assert_eq!(
+        rule_codes("  hand.realises[task.force] == t.pinch", &env),
+        vec![code::TYPE]
+    );
+    assert_eq!(
+        rule_codes("  hand.realises[50%] == t.pinch", &env),
+        vec![code::INDEX_NOT_WHOLE]
+    );
+    assert_eq!(
+        rule_codes("  hand.realises[-1] == t.pinch", &env),
+        vec![code::INDEX_RANGE]
+    );
+    // Out of range only where the list is written out; a fact's length is known at run time.
+    assert!(rule_codes("  hand.realises[100] == t.pinch", &env).is_empty());
+    assert_eq!(
+        rule_codes("  [1, 2][2] == 1", &env),
+        vec![code::INDEX_RANGE]
+    );
+    assert_eq!(rule_codes("  [][0] == 1", &env), vec![code::INDEX_RANGE]);
+    // Only lists are indexed.
+    assert_eq!(
+        rule_codes("  hand.opening[0] > 1 mm", &env),
+        vec![code::TYPE]
+    );
+    assert_eq!(
+        rule_codes("  object.mass[0] > 1 kg", &env),
+        vec![code::TYPE]
+    );
+    // The index's span.
+    let r = rule("  [1, 2][1.5] == 1");
+    let (map, diags, _) = check(&[("a.tax", TAX), ("s.facts", SLOTS), ("r.rules", &r)], &env);
+    let l = &diags[0].labels[0];
+    assert_eq!(&map.text(l.file)[l.span.start..l.span.end], "1.5");
+    // Inside `exists ... where`.
+    assert!(rule_codes("  exists obstacle o where o.size[2] > 1 mm", &env).is_empty());
+}

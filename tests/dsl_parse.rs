@@ -78,6 +78,8 @@ fn sx(e: &Expr) -> String {
             format!("{}({})", func.name, a.join(" "))
         }
         ExprKind::Member { base, field } => format!("(. {} {})", sx(base), field.name),
+        ExprKind::Known(arg) => format!("(known {})", sx(arg)),
+        ExprKind::Index { base, index } => format!("([] {} {})", sx(base), sx(index)),
     }
 }
 
@@ -161,6 +163,11 @@ fn numbers_and_units() {
         ("5 in xs", "(in 5 xs)"),
         ("5 mm*2", "(* 5[mm] 2)"),
         ("5 mmm", "5[mmm]"),
+        ("1 gn", "1[gn]"),
+        (
+            "object.mass * (task.acceleration + 1 gn)",
+            "(* object.mass (+ task.acceleration 1[gn]))",
+        ),
     ];
     for (text, want) in cases {
         assert_eq!(ex(text), want, "{text}");
@@ -640,4 +647,101 @@ fn literal_limits() {
     );
     // Underflow is not an error: the value is 0.
     assert!(codes("rule r \"x\" when x > 1e-400 then end").is_empty());
+}
+
+#[test]
+fn known_is_a_special_form() {
+    let cases = [
+        ("known(task.lift)", "(known task.lift)"),
+        ("not known(task.lift)", "(not (known task.lift))"),
+        (
+            "known(task.lift) and task.lift",
+            "(and (known task.lift) task.lift)",
+        ),
+        ("not known(o.height) or x", "(or (not (known o.height)) x)"),
+        // The checker, not the parser, decides what the argument may be.
+        ("known(a > 1)", "(known (> a 1))"),
+        // Another call is still a call.
+        ("known_x(a)", "known_x(a)"),
+    ];
+    for (text, want) in cases {
+        assert_eq!(ex(text), want, "{text}");
+    }
+    // `known` remains a word: a slot or a symbol may be called so.
+    assert_eq!(ex("task.known == known"), "(== task.known known)");
+    // Exactly one positional argument.
+    for text in [
+        "rule r \"x (test)\" when known() then end",
+        "rule r \"x (test)\" when known(a.b, c.d) then end",
+        "rule r \"x (test)\" when known(fact: a.b) then end",
+    ] {
+        assert_eq!(codes(text), vec![code::ARGUMENTS], "{text}");
+    }
+    // In a rule's conditions and in `exists ... where`.
+    let Item::Rule(r) = one_item(
+        "rule r \"x (test)\"\nwhen\n  not known(task.lift)\n  exists obstacle o where known(o.height)\nthen\nend\n",
+    ) else {
+        panic!("not a rule");
+    };
+    assert!(matches!(
+        &r.conditions[0],
+        Condition::Test(Expr { kind: ExprKind::Unary { expr, .. }, .. })
+            if matches!(expr.kind, ExprKind::Known(_))
+    ));
+    assert!(matches!(
+        &r.conditions[1],
+        Condition::Exists(ExistsCond {
+            filter: Some(Expr {
+                kind: ExprKind::Known(_),
+                ..
+            }),
+            ..
+        })
+    ));
+}
+
+#[test]
+fn list_indexing_is_postfix() {
+    let cases = [
+        ("hand.palm[0]", "([] hand.palm 0)"),
+        ("a.b[0]", "([] a.b 0)"),
+        ("f(x)[1]", "([] f(x) 1)"),
+        ("[[1, 2]][0][1]", "([] ([] [[1 2]] 0) 1)"),
+        ("[ [1,2] ][0][1]", "([] ([] [[1 2]] 0) 1)"),
+        ("a[0].b", "(. ([] a 0) b)"),
+        ("a[0].b.c[1]", "([] (. (. ([] a 0) b) c) 1)"),
+        ("a[i + 1]", "([] a (+ i 1))"),
+        ("a[ 0 ]", "([] a 0)"),
+        ("(a + b)[0]", "([] (+ a b) 0)"),
+        ("-a[0]", "(- ([] a 0))"),
+        ("not a[0]", "(not ([] a 0))"),
+        ("a[0] * b[1]", "(* ([] a 0) ([] b 1))"),
+        ("x in a[0]", "(in x ([] a 0))"),
+        ("5 mm[0]", "([] 5[mm] 0)"),
+        ("known(a.b)[0]", "([] (known a.b) 0)"),
+        ("a[b[0]]", "([] a ([] b 0))"),
+    ];
+    for (text, want) in cases {
+        assert_eq!(ex(text), want, "{text}");
+    }
+    // No space before `[`: a line that starts with a list is the next condition, not an index
+    // of the line before (as `count (x)` is not a call).
+    let Item::Rule(r) =
+        one_item("rule r \"x (test)\"\nwhen\n  object.mass\n  [a, b] == x\nthen\nend\n")
+    else {
+        panic!("not a rule");
+    };
+    assert_eq!(r.conditions.len(), 2);
+    // An index needs an expression and its `]`.
+    assert!(codes("rule r \"x (test)\" when a[] == 1 then end").contains(&code::SYNTAX));
+    assert!(codes("rule r \"x (test)\" when a[0 == 1 then end").contains(&code::SYNTAX));
+}
+
+#[test]
+fn long_index_chains_are_too_deep_not_a_crash() {
+    let text = format!(
+        "rule r \"x (test)\" when a{} == 1 then end",
+        "[0]".repeat(5000)
+    );
+    assert!(codes(&text).contains(&code::TOO_DEEP));
 }

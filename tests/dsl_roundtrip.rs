@@ -94,7 +94,9 @@ fn number() -> impl Strategy<Value = f64> {
 fn unit() -> impl Strategy<Value = UnitExpr> {
     prop::collection::vec(
         (
-            prop::sample::select(vec!["mm", "m", "kg", "s", "N", "deg", "%", "mmm", "inch"]),
+            prop::sample::select(vec![
+                "mm", "m", "kg", "s", "N", "deg", "%", "mmm", "inch", "gn",
+            ]),
             -3i8..=3,
         ),
         1..4,
@@ -184,9 +186,15 @@ fn expr() -> impl Strategy<Value = Expr> {
                         })
                         .collect(),
                 })),
-            (inner, word()).prop_map(|(b, f)| e(ExprKind::Member {
+            (inner.clone(), word()).prop_map(|(b, f)| e(ExprKind::Member {
                 base: Box::new(b),
                 field: id(&f)
+            })),
+            // Any argument: the parser accepts what the checker then rejects.
+            inner.clone().prop_map(|x| e(ExprKind::Known(Box::new(x)))),
+            (inner.clone(), inner).prop_map(|(b, i)| e(ExprKind::Index {
+                base: Box::new(b),
+                index: Box::new(i)
             })),
         ]
     })

@@ -542,6 +542,15 @@ pub enum ExprKind {
         base: Box<Expr>,
         field: Ident,
     },
+    /// `known(task.lift)`: whether a fact is known; never itself unknown. Written like a call
+    /// with one argument; the checker requires the argument to name a fact (`ENTITY.SLOT`).
+    Known(Box<Expr>),
+    /// `hand.palm[0]`, `f(x)[1]`, `[[1, 2]][0][1]`: the element of a list at a 0-based index
+    /// (a dimensionless whole number). Out of range, negative or fractional, it is unknown.
+    Index {
+        base: Box<Expr>,
+        index: Box<Expr>,
+    },
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -799,6 +808,11 @@ impl StripSpans for ExprKind {
             ExprKind::Member { base, field } => {
                 base.strip_spans();
                 field.strip_spans();
+            }
+            ExprKind::Known(arg) => arg.strip_spans(),
+            ExprKind::Index { base, index } => {
+                base.strip_spans();
+                index.strip_spans();
             }
         }
     }

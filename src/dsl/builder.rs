@@ -14,6 +14,9 @@ use super::source::FileId;
 /// Deepest expression tree the parser builds. Deeper input is reported, not built.
 pub const MAX_EXPR_DEPTH: usize = 256;
 
+/// The name of the special form `known(ENTITY.SLOT)`.
+pub const KNOWN: &str = "known";
+
 /// The item could not be built; its diagnostic was recorded.
 #[derive(Debug)]
 pub struct Abort;
@@ -874,6 +877,35 @@ impl<'t> Builder<'t> {
         };
         let mut b = self.primary(first, rec)?;
         for m in inner {
+            if m.as_rule() == Rule::index {
+                let span = b.e.span.to(self.span(&m));
+                let brackets = self.span(&m);
+                let Some(q) = m.into_inner().find(|q| q.as_rule() == Rule::expr) else {
+                    self.error(
+                        code::SYNTAX,
+                        brackets,
+                        "expected an index between `[` and `]`",
+                        "empty index",
+                    );
+                    return Err(Abort);
+                };
+                let i = self.expr_built(q, rec + 1)?;
+                let depth = b.depth.max(i.depth) + 1;
+                if depth > MAX_EXPR_DEPTH {
+                    return Err(self.too_deep(span));
+                }
+                b = Built::node(
+                    Expr {
+                        kind: ExprKind::Index {
+                            base: Box::new(b.e),
+                            index: Box::new(i.e),
+                        },
+                        span,
+                    },
+                    depth,
+                );
+                continue;
+            }
             let Some(w) = m.clone().into_inner().next() else {
                 continue;
             };
@@ -995,17 +1027,61 @@ impl<'t> Builder<'t> {
                     _ => {}
                 }
             }
+            let func = func.unwrap_or_else(|| dummy_ident(span));
+            if func.name == KNOWN {
+                return self.known(args, span, depth);
+            }
             Built::node(
                 Expr {
-                    kind: ExprKind::Call {
-                        func: func.unwrap_or_else(|| dummy_ident(span)),
-                        args,
-                    },
+                    kind: ExprKind::Call { func, args },
                     span,
                 },
                 depth + 1,
             )
         })
+    }
+
+    /// `known(ENTITY.SLOT)`, a special form written as a call: it takes exactly one
+    /// positional argument (what the argument may be is the checker's business).
+    fn known(&mut self, args: Vec<Arg>, span: Span, depth: usize) -> BResult<Built> {
+        let mut args = args.into_iter();
+        match (args.next(), args.next()) {
+            (Some(arg), None) if arg.name.is_none() => Ok(Built::node(
+                Expr {
+                    kind: ExprKind::Known(Box::new(arg.value)),
+                    span,
+                },
+                depth + 1,
+            )),
+            (Some(arg), None) => {
+                let at = arg.name.map_or(arg.span, |n| n.span);
+                self.error(
+                    code::ARGUMENTS,
+                    at,
+                    "`known` takes no argument names: write `known(ENTITY.SLOT)`",
+                    "remove the name",
+                );
+                Err(Abort)
+            }
+            (None, _) => {
+                self.error(
+                    code::ARGUMENTS,
+                    span,
+                    "`known` needs the fact to test: `known(ENTITY.SLOT)`",
+                    "no argument",
+                );
+                Err(Abort)
+            }
+            (Some(_), Some(second)) => {
+                self.error(
+                    code::ARGUMENTS,
+                    second.span,
+                    "`known` tests one fact: write `known(a.b) and known(c.d)` for several",
+                    "one too many",
+                );
+                Err(Abort)
+            }
+        }
     }
 
     fn quantity(&mut self, p: Pair<'_, Rule>) -> ExprKind {

@@ -75,6 +75,8 @@ pub mod code {
     pub const WRONG_PLACE: &str = "E0123";
     /// A second object or task in one problem.
     pub const ONE_PER_PROBLEM: &str = "E0124";
+    /// `known(...)` whose argument does not name a fact: `known(object)`, `known(x > 1)`.
+    pub const KNOWN_ARGUMENT: &str = "E0125";
 
     /// Operands or a value of the wrong dimension: `object.mass > 5 mm`.
     pub const DIMENSION: &str = "E0201";
@@ -93,6 +95,10 @@ pub mod code {
     pub const NOT_ONE_OF: &str = "E0303";
     /// `expect top 0 contains ...`, a negative friction coefficient, an empty range.
     pub const VALUE_RANGE: &str = "E0304";
+    /// A list index that is not a whole number: `xs[1.5]`, `xs[50%]`.
+    pub const INDEX_NOT_WHOLE: &str = "E0305";
+    /// A list index out of range: negative, or past the end of a list written out.
+    pub const INDEX_RANGE: &str = "E0306";
 
     /// A rule without a rationale.
     pub const NO_RATIONALE: &str = "W0001";

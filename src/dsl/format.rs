@@ -815,6 +815,8 @@ fn expr(s: &mut String, e: &Expr) {
             let bare = matches!(
                 base.kind,
                 ExprKind::Call { .. }
+                    | ExprKind::Known(_)
+                    | ExprKind::Index { .. }
                     | ExprKind::List(_)
                     | ExprKind::Member { .. }
                     | ExprKind::Str(_)
@@ -823,6 +825,18 @@ fn expr(s: &mut String, e: &Expr) {
             operand(s, base, !bare);
             s.push('.');
             s.push_str(&field.name);
+        }
+        ExprKind::Known(arg) => {
+            s.push_str("known(");
+            expr(s, arg);
+            s.push(')');
+        }
+        // Postfix, as tight as a member: only an operator expression needs parentheses.
+        ExprKind::Index { base, index } => {
+            operand(s, base, prec(base) < 9);
+            s.push('[');
+            expr(s, index);
+            s.push(']');
         }
     }
 }

@@ -1046,3 +1046,332 @@ fn a_session_continues_after_a_new_fact() {
     assert_eq!(&*third.chosen.as_ref().unwrap().node.node, "power_sphere");
     assert!(third.ranked_grasp("tripod").unwrap().excluded);
 }
+
+// ---------------------------------------------------------------------------------------------
+// `known(ENTITY.SLOT)`
+
+fn known(e: Expr) -> Expr {
+    ex(ExprKind::Known(Box::new(e)))
+}
+
+#[test]
+fn known_tests_whether_a_fact_exists() {
+    let prog = compile(vec![
+        // "When the task does not say whether the part must be lifted, assume it must."
+        rule("assume_lift")
+            .when(not(known(p("task.lift"))))
+            .derive("task.lift", ex(ExprKind::Bool(true))),
+        rule("lift_is_stated")
+            .when(known(p("task.lift")))
+            .note("stated"),
+        rule("lifted").when(p("task.lift")).suggest("t.power", 0.4),
+    ]);
+    // Not stated: assumed, and the rule reading it fires on the assumption.
+    let inf = infer(&prog, &input(&[("task", "force", sym("low"))]));
+    assert!(inf.fired("assume_lift"));
+    assert_eq!(inf.fact("task.lift").unwrap().text(), "true");
+    // Why: the firing shows the fact it found missing.
+    let f = inf
+        .trace
+        .firings
+        .iter()
+        .find(|f| &*f.rule == "assume_lift")
+        .unwrap();
+    assert!(
+        f.matched
+            .iter()
+            .any(|m| m.fact() == "task.lift" && m.text() == "unknown"),
+        "{:?}",
+        f.matched
+    );
+    assert!(inf.fired("lifted"));
+    // Stated false: nothing assumed, and the negation says why it did not hold.
+    let inf = infer(&prog, &input(&[("task", "lift", Value::Bool(false))]));
+    assert!(!inf.fired("assume_lift"));
+    assert!(inf.fired("lift_is_stated"));
+    assert!(!inf.fired("lifted"));
+    assert_eq!(inf.fact("task.lift").unwrap().text(), "false");
+    let fail = inf.trace.rule("assume_lift").unwrap().last_failure.clone();
+    assert_eq!(fail.unwrap().detail.to_string(), "known(task.lift) holds");
+}
+
+#[test]
+fn known_is_never_unknown_and_why_not_names_the_fact() {
+    let prog = compile(vec![
+        rule("needs_the_force")
+            .when(known(p("task.force")))
+            .suggest("t.precision", 0.5),
+        // Kleene logic would leave `task.force == high or ...` unknown; `known` is false.
+        rule("force_or_unstated")
+            .when(b(
+                BinaryOp::Or,
+                not(known(p("task.force"))),
+                b(BinaryOp::Eq, p("task.force"), p("high")),
+            ))
+            .note("either"),
+    ]);
+    let inf = infer(&prog, &input(&[("object", "mass", kg(1.0))]));
+    assert!(!inf.fired("needs_the_force"));
+    assert!(inf.fired("force_or_unstated"));
+    let fail = inf
+        .trace
+        .rule("needs_the_force")
+        .unwrap()
+        .last_failure
+        .clone();
+    assert_eq!(
+        fail.clone().unwrap().detail,
+        FailureDetail::Unknown {
+            what: "task.force".into()
+        }
+    );
+    assert_eq!(fail.unwrap().text.as_ref(), "known(task.force)");
+    // Why-not on the node the rule supports says the fact was not known.
+    let wn = inf.why_not("t.precision").unwrap().to_string();
+    assert!(wn.contains("task.force is not known"), "{wn}");
+    // Known: fires; the explanation shows the fact it read.
+    let inf = infer(&prog, &input(&[("task", "force", sym("low"))]));
+    assert!(inf.fired("needs_the_force"));
+    let f = &inf.trace.firings[0];
+    assert!(
+        f.matched
+            .iter()
+            .any(|m| m.fact() == "task.force" && m.text() == "low")
+    );
+}
+
+#[test]
+fn known_indexes_the_rule_by_its_slot() {
+    let prog = compile(vec![
+        rule("b_from_a")
+            .when(p("object.a"))
+            .derive("object.b", ex(ExprKind::Bool(true))),
+        rule("once_b_is_known").when(known(p("object.b"))).note("b"),
+    ]);
+    let index = super::compile::index_by_name(&prog);
+    assert_eq!(
+        index.get("object.b"),
+        Some(&vec!["once_b_is_known".to_string()])
+    );
+    let inf = infer(&prog, &input(&[("object", "a", Value::Bool(true))]));
+    // Evaluated at the start (b not known, so false) and again when b was derived.
+    assert!(inf.fired("once_b_is_known"));
+    assert_eq!(inf.trace.rule("once_b_is_known").unwrap().evaluations, 2);
+}
+
+#[test]
+fn known_inside_exists() {
+    let prog = compile(vec![
+        rule("measured_obstacle")
+            .exists(false, "obstacle", Some("o"), Some(known(p("o.height"))))
+            .note("measured"),
+        rule("unmeasured_obstacle")
+            .exists(
+                false,
+                "obstacle",
+                Some("o"),
+                Some(not(known(p("o.height")))),
+            )
+            .note("unmeasured"),
+    ]);
+    let mut inp = input(&[("object", "mass", kg(1.0))]);
+    inp.entity("obstacle", "wall")
+        .set("width", mm(10.0), given());
+    let inf = infer(&prog, &inp);
+    assert!(!inf.fired("measured_obstacle"));
+    assert!(inf.fired("unmeasured_obstacle"));
+    let fail = inf
+        .trace
+        .rule("measured_obstacle")
+        .unwrap()
+        .last_failure
+        .clone();
+    assert_eq!(
+        fail.unwrap().detail.to_string(),
+        "no obstacle has known(o.height) (1 checked)"
+    );
+    inp.entity("obstacle", "wall")
+        .set("height", mm(300.0), given());
+    let inf = infer(&prog, &inp);
+    assert!(inf.fired("measured_obstacle"));
+    assert!(!inf.fired("unmeasured_obstacle"));
+}
+
+#[test]
+fn known_of_something_that_is_not_a_fact_does_not_compile() {
+    let err = try_compile(vec![rule("bad").when(known(p("t.power"))).note("x")]).unwrap_err();
+    assert!(err[0].message.contains("`known` needs a fact"), "{err:?}");
+}
+
+#[test]
+fn standard_gravity_in_a_rule() {
+    // 2 kg held while accelerating at 0.5 m/s^2 weighs 2 * (0.5 + 9.80665) = 20.6133 N.
+    let load = b(
+        BinaryOp::Mul,
+        p("object.mass"),
+        b(BinaryOp::Add, p("task.acceleration"), u(1.0, "gn")),
+    );
+    let prog = compile(vec![
+        rule("over_20_n")
+            .when(b(BinaryOp::Gt, load.clone(), u(20.0, "N")))
+            .note("heavy"),
+        rule("over_21_n")
+            .when(b(BinaryOp::Gt, load, u(21.0, "N")))
+            .note("heavier"),
+    ]);
+    let acc = Value::Quantity(Quantity::with_unit(0.5, "m/s^2").unwrap());
+    let inf = infer(
+        &prog,
+        &input(&[("object", "mass", kg(2.0)), ("task", "acceleration", acc)]),
+    );
+    assert!(inf.fired("over_20_n"));
+    assert!(!inf.fired("over_21_n"));
+    let fail = inf.trace.rule("over_21_n").unwrap().last_failure.clone();
+    let text = fail.unwrap().detail.to_string();
+    // Printed in newtons, and the rule's text keeps the unit as written.
+    assert!(
+        text.starts_with("object.mass * (task.acceleration + 1 gn) is 20.61 N"),
+        "{text}"
+    );
+}
+
+// ---------------------------------------------------------------------------------------------
+// List indexing
+
+fn index(base: Expr, i: Expr) -> Expr {
+    ex(ExprKind::Index {
+        base: Box::new(base),
+        index: Box::new(i),
+    })
+}
+
+fn palm_rule(i: Expr) -> R {
+    rule("wide_palm")
+        .when(b(BinaryOp::Gt, index(p("hand.palm"), i), u(80.0, "mm")))
+        .suggest("t.power", 0.5)
+}
+
+fn with_palm() -> Input {
+    input(&[(
+        "hand",
+        "palm",
+        Value::list(vec![mm(85.0), mm(105.0), mm(30.0)]),
+    )])
+}
+
+#[test]
+fn an_index_picks_the_item_from_zero() {
+    let prog = compile(vec![
+        palm_rule(n(0.0)),
+        rule("thin_palm")
+            .when(b(
+                BinaryOp::Lt,
+                index(p("hand.palm"), n(2.0)),
+                u(40.0, "mm"),
+            ))
+            .note("thin"),
+        rule("nested")
+            .when(b(
+                BinaryOp::Eq,
+                index(
+                    index(list(vec![list(vec![n(1.0), n(2.0)])]), n(0.0)),
+                    n(1.0),
+                ),
+                n(2.0),
+            ))
+            .note("nested"),
+        rule("computed_index")
+            .when(b(
+                BinaryOp::Eq,
+                index(p("hand.palm"), b(BinaryOp::Add, n(0.0), n(1.0))),
+                u(105.0, "mm"),
+            ))
+            .note("computed"),
+    ]);
+    let inf = infer(&prog, &with_palm());
+    assert!(inf.fired("wide_palm"));
+    assert!(inf.fired("thin_palm"));
+    assert!(inf.fired("nested"));
+    assert!(inf.fired("computed_index"));
+    // Indexed by the slot it reads.
+    let index = super::compile::index_by_name(&prog);
+    assert!(index["hand.palm"].contains(&"wide_palm".to_string()));
+    // A smaller first item: does not fire, and why-not gives the item's value.
+    let narrow = input(&[(
+        "hand",
+        "palm",
+        Value::list(vec![mm(75.0), mm(50.0), mm(100.0)]),
+    )]);
+    let inf = infer(&prog, &narrow);
+    assert!(!inf.fired("wide_palm"));
+    let fail = inf.trace.rule("wide_palm").unwrap().last_failure.clone();
+    assert_eq!(
+        fail.unwrap().detail.to_string(),
+        "hand.palm[0] is 75 mm, needs > 80 mm"
+    );
+}
+
+#[test]
+fn a_bad_index_is_unknown_never_a_panic() {
+    for (i, why) in [
+        (
+            n(3.0),
+            "hand.palm[3] is not known: index 3 is past the end of a list of 3 items",
+        ),
+        (n(1e300), "is past the end of a list of 3 items"),
+        (
+            minus_one(),
+            "hand.palm[-1] is not known: index -1 is negative",
+        ),
+        (
+            n(0.5),
+            "hand.palm[0.5] is not known: index 0.5 is not a whole number",
+        ),
+        (u(1.0, "mm"), "an index is a plain number, not a length"),
+    ] {
+        let prog = compile(vec![palm_rule(i)]);
+        let inf = infer(&prog, &with_palm());
+        assert!(!inf.fired("wide_palm"), "{why}");
+        let fail = inf.trace.rule("wide_palm").unwrap().last_failure.clone();
+        let text = fail.unwrap().detail.to_string();
+        assert!(text.contains(why), "{text}");
+        // Why-not on the node the rule supports says why.
+        let wn = inf.why_not("t.power").unwrap().to_string();
+        assert!(wn.contains(why), "{wn}");
+    }
+    // Unknown behaves as unknown: `unknown or true` holds.
+    let prog = compile(vec![
+        rule("either")
+            .when(b(
+                BinaryOp::Or,
+                b(BinaryOp::Gt, index(p("hand.palm"), n(7.0)), u(1.0, "mm")),
+                ex(ExprKind::Bool(true)),
+            ))
+            .note("either"),
+    ]);
+    assert!(infer(&prog, &with_palm()).fired("either"));
+    // A list that is not known leaves the item unknown.
+    let prog = compile(vec![palm_rule(n(0.0))]);
+    let inf = infer(&prog, &input(&[("hand", "kind", sym("human"))]));
+    let fail = inf.trace.rule("wide_palm").unwrap().last_failure.clone();
+    assert_eq!(fail.unwrap().detail.to_string(), "hand.palm is not known");
+}
+
+fn minus_one() -> Expr {
+    ex(ExprKind::Unary {
+        op: UnaryOp::Neg,
+        expr: Box::new(n(1.0)),
+    })
+}
+
+#[test]
+fn constant_indexes_fold_in_fact_libraries() {
+    let t = taxonomies();
+    let xs = list(vec![u(22.0, "mm"), u(38.0, "mm")]);
+    assert_eq!(
+        super::constant::constant(&index(xs.clone(), n(1.0)), &t).unwrap(),
+        mm(38.0)
+    );
+    let err = super::constant::constant(&index(xs, n(2.0)), &t).unwrap_err();
+    assert_eq!(err.message, "index 2 is past the end of a list of 2 items");
+}
