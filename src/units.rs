@@ -505,6 +505,22 @@ pub fn format_number(v: f64, sig: usize) -> String {
     if s == "-0" { "0".into() } else { s }
 }
 
+/// Significant digits of a percentage: as many as a dimensionless number prints with, so the
+/// percent form never hides a digit the fraction showed.
+const PERCENT_DIGITS: usize = 4;
+
+/// Below this (in percent) a value is float dust left by arithmetic and prints as `0%`.
+const PERCENT_DUST: f64 = 1e-9;
+
+/// Formats a fraction for people as a percentage: `0.9` is `90%`, `0.125` is `12.5%`, `0.001`
+/// is `0.1%`. Up to 4 significant digits, no trailing zeros, never `-0%`. Printing only: the
+/// value itself stays the fraction.
+pub fn format_percent(fraction: f64) -> String {
+    let p = fraction * 100.0;
+    let p = if p.abs() < PERCENT_DUST { 0.0 } else { p };
+    format!("{}%", format_number(p, PERCENT_DIGITS))
+}
+
 fn trim_exp(s: &str) -> String {
     match s.split_once('e') {
         Some((m, e)) => {
@@ -627,6 +643,41 @@ mod tests {
         assert_eq!(format_number(1e-7, 3), "1e-7");
         assert_eq!(format_number(f64::NAN, 3), "NaN");
         assert_eq!(format_number(-1e-9, 4), "-1e-9");
+    }
+
+    #[test]
+    fn percent_prints_the_fraction_times_100() {
+        assert_eq!(format_percent(0.9), "90%");
+        assert_eq!(format_percent(0.85), "85%");
+        assert_eq!(format_percent(0.07), "7%");
+        assert_eq!(format_percent(0.29), "29%");
+        assert_eq!(format_percent(0.125), "12.5%");
+        assert_eq!(format_percent(0.001), "0.1%");
+        assert_eq!(format_percent(1.0), "100%");
+        assert_eq!(format_percent(2.5), "250%");
+        assert_eq!(format_percent(1.0 / 3.0), "33.33%");
+        assert_eq!(format_percent(-0.05), "-5%");
+        // Zero, negative zero and float dust all print as a plain 0%.
+        assert_eq!(format_percent(0.0), "0%");
+        assert_eq!(format_percent(-0.0), "0%");
+        assert_eq!(format_percent(-1e-17), "0%");
+        assert_eq!(format_percent(1e-13), "0%");
+        assert_eq!(format_percent(-0.0000004), "-4e-5%");
+        assert_eq!(format_percent(f64::NAN), "NaN%");
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn percent_reads_back_to_the_fraction(v in -10.0f64..10.0) {
+            let s = format_percent(v);
+            proptest::prop_assert!(!s.starts_with("-0%"), "{s}");
+            let n: f64 = s.trim_end_matches('%').parse().map_err(|e| {
+                proptest::test_runner::TestCaseError::fail(format!("{s}: {e}"))
+            })?;
+            // Four significant digits: within half a unit of the fourth digit, or dust.
+            let tol = (v.abs() * 100.0 * 5e-4).max(1e-9);
+            proptest::prop_assert!((n - v * 100.0).abs() <= tol, "{v} printed {s}");
+        }
     }
 
     #[test]

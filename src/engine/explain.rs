@@ -105,6 +105,9 @@ pub struct WhyNot {
     pub is_chosen: bool,
     pub chosen: Option<NodeRef>,
     pub reasons: Vec<WhyNotReason>,
+    /// How the schema's slots print, for the failed conditions' actual and required values.
+    #[serde(skip)]
+    pub display: std::sync::Arc<super::shown::SlotDisplay>,
 }
 
 /// One side of a comparison.
@@ -340,6 +343,7 @@ impl Inference {
             is_chosen,
             chosen: self.chosen.as_ref().map(|c| c.node.clone()),
             reasons,
+            display: self.display.clone(),
         })
     }
 

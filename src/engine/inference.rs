@@ -147,6 +147,10 @@ pub struct Inference {
     pub trace: Trace,
     pub warnings: Vec<String>,
     pub stats: Stats,
+    /// How the schema's slots print (`percent` slots as `90%`): for renderers that show values
+    /// the trace holds without their slot (why-not's actual against required). Not serialised.
+    #[serde(skip)]
+    pub display: std::sync::Arc<super::shown::SlotDisplay>,
 }
 
 fn node_list(tax: &Taxonomy, v: Option<&Value>) -> Option<Vec<NodeId>> {
@@ -426,6 +430,7 @@ pub(crate) fn build(
                             kind: Name::from("?"),
                             name: Name::from("?"),
                         }),
+                    shown: s.shown(f.entity, &f.slot),
                     slot: f.slot,
                     value: Some(f.value),
                     provenance: Some(f.provenance),
@@ -487,6 +492,7 @@ pub(crate) fn build(
             evaluations: s.evaluations,
             firings: firing_count,
         },
+        display: s.display.clone(),
     })
 }
 

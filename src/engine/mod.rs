@@ -19,6 +19,7 @@ mod inference;
 mod memory;
 pub mod render;
 mod run;
+mod shown;
 pub mod text;
 mod trace;
 mod value;
@@ -34,6 +35,7 @@ pub use inference::{
     Choice, EvidenceItem, Exclusion, Inference, NodeBelief, RankedGrasp, Realisation, Stats,
 };
 pub use run::{EngineError, Input, InputEntity, InputFact, Note, RunOptions, Session, run};
+pub use shown::{Shown, SlotDisplay};
 pub use trace::{CallRecord, Effect, FactView, Failure, FailureDetail, Firing, RuleReport, Trace};
 pub use value::{EntityRef, LineIndex, Location, Name, NodeRef, Provenance, Value};
 

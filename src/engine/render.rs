@@ -7,6 +7,7 @@ use crate::units::format_number;
 
 use super::explain::{Comparison, Side, Why, WhyNot, WhyNotReason};
 use super::inference::{EvidenceItem, Inference, Realisation};
+use super::shown::SlotDisplay;
 use super::trace::{Effect, Failure, FailureDetail, Firing};
 use super::value::NodeRef;
 
@@ -17,6 +18,16 @@ fn cf(v: f64) -> String {
 
 fn num(v: f64) -> String {
     format_number(v, 4)
+}
+
+/// A belief in a table column: always three decimals, so the column aligns.
+pub fn belief_cell(v: f64) -> String {
+    // Rounds to zero: print it without a sign.
+    if v.abs() < 0.0005 {
+        "0.000".to_string()
+    } else {
+        format!("{v:.3}")
+    }
 }
 
 fn node_title(node: &NodeRef, label: Option<&str>, number: Option<u32>) -> String {
@@ -30,8 +41,17 @@ fn node_title(node: &NodeRef, label: Option<&str>, number: Option<u32>) -> Strin
     s
 }
 
-impl fmt::Display for FailureDetail {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+impl FailureDetail {
+    /// The detail as a person reads it. A comparison or membership whose one side names a fact
+    /// prints both its actual and its required value the way that fact's slot prints
+    /// (`task.dexterity is 60%, needs > 70%`).
+    pub fn text(&self, display: &SlotDisplay) -> String {
+        let mut s = String::new();
+        let _ = self.write(&mut s, display);
+        s
+    }
+
+    fn write(&self, f: &mut impl fmt::Write, display: &SlotDisplay) -> fmt::Result {
         match self {
             FailureDetail::Unknown { what } => write!(f, "{what} is not known"),
             FailureDetail::Comparison {
@@ -41,8 +61,12 @@ impl fmt::Display for FailureDetail {
                 actual,
                 required,
             } => {
-                write!(f, "{lhs} is {actual}, needs {op} {rhs}")?;
-                let r = required.to_string();
+                let shown = match display.of_fact(lhs) {
+                    super::shown::Shown::Plain => display.of_fact(rhs),
+                    s => s,
+                };
+                write!(f, "{lhs} is {}, needs {op} {rhs}", shown.text(actual))?;
+                let r = shown.text(required);
                 if *r != **rhs {
                     write!(f, " (= {r})")?;
                 }
@@ -54,8 +78,9 @@ impl fmt::Display for FailureDetail {
                 actual,
                 allowed,
             } => {
-                write!(f, "{lhs} is {actual}, not in {rhs}")?;
-                let a = allowed.to_string();
+                let shown = display.of_fact(lhs);
+                write!(f, "{lhs} is {}, not in {rhs}", shown.text(actual))?;
+                let a = shown.text(allowed);
                 if *a != **rhs {
                     write!(f, " (= {a})")?;
                 }
@@ -68,7 +93,7 @@ impl fmt::Display for FailureDetail {
                     if i > 0 {
                         f.write_str("; and ")?;
                     }
-                    write!(f, "{p}")?;
+                    p.write(f, display)?;
                 }
                 Ok(())
             }
@@ -93,13 +118,31 @@ impl fmt::Display for FailureDetail {
     }
 }
 
+/// Every value as [`super::Value`] prints it; [`FailureDetail::text`] prints the schema's
+/// percent slots as percentages.
+impl fmt::Display for FailureDetail {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        self.write(f, &SlotDisplay::default())
+    }
+}
+
+impl Failure {
+    /// The failure as a person reads it, with values shown as their slots print (see
+    /// [`FailureDetail::text`]).
+    pub fn text(&self, display: &SlotDisplay) -> String {
+        format!(
+            "condition {} `{}` ({}): {}",
+            self.condition,
+            self.text,
+            self.location,
+            self.detail.text(display)
+        )
+    }
+}
+
 impl fmt::Display for Failure {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(
-            f,
-            "condition {} `{}` ({}): {}",
-            self.condition, self.text, self.location, self.detail
-        )
+        f.write_str(&self.text(&SlotDisplay::default()))
     }
 }
 
@@ -110,21 +153,24 @@ fn effect_text(e: &Effect) -> String {
             value,
             previous,
             changed,
+            shown,
         }
         | Effect::Set {
             param: fact,
             value,
             previous,
             changed,
+            shown,
         } => {
             let verb = if matches!(e, Effect::Derived { .. }) {
                 "derive"
             } else {
                 "set"
             };
+            let value = shown.text(value);
             match (previous, changed) {
                 (_, false) => format!("{verb} {fact} = {value} (unchanged)"),
-                (Some(p), true) => format!("{verb} {fact} = {value} (was {p})"),
+                (Some(p), true) => format!("{verb} {fact} = {value} (was {})", shown.text(p)),
                 (None, true) => format!("{verb} {fact} = {value}"),
             }
         }
@@ -348,7 +394,7 @@ impl fmt::Display for WhyNot {
                         "  - rule {rule} ({location}) would suggest {supports}{cf_text} but did not fire:"
                     )?;
                     match failure {
-                        Some(fl) => writeln!(f, "      {fl}")?,
+                        Some(fl) => writeln!(f, "      {}", fl.text(&self.display))?,
                         None => writeln!(f, "      its conditions held, but it did not fire")?,
                     }
                 }
@@ -489,7 +535,7 @@ pub fn inference_text(inf: &Inference, opts: &TextOptions) -> String {
                 g.rank,
                 number,
                 g.node.node,
-                num(g.belief)
+                belief_cell(g.belief)
             );
         }
     }

@@ -19,6 +19,7 @@
 use std::any::Any;
 use std::cmp::Reverse;
 use std::collections::{BTreeSet, HashSet};
+use std::sync::Arc;
 
 use super::hash::FxSet;
 
@@ -30,6 +31,7 @@ use super::compile::{
 };
 use super::eval::{CallCache, Evaluator, Missing, Read, compare, entity_value};
 use super::memory::{FactId, Memory};
+use super::shown::{Shown, SlotDisplay};
 use super::trace::{CallRecord, Effect, FactView, Failure, FailureDetail, Firing};
 use super::value::{Name, Provenance, Value};
 
@@ -208,6 +210,8 @@ pub struct Session<'p> {
     pub(crate) evaluations: u32,
     scratch_reads: Vec<Read>,
     scratch_calls: Vec<CallRecord>,
+    /// How the schema's slots print; carried into the trace and the result.
+    pub(crate) display: Arc<SlotDisplay>,
 }
 
 impl<'p> Session<'p> {
@@ -232,6 +236,7 @@ impl<'p> Session<'p> {
             evaluations: 0,
             scratch_reads: Vec::new(),
             scratch_calls: Vec::new(),
+            display: Arc::default(),
         };
         for e in &input.entities {
             let id = s.mem.entity(&e.kind, &e.name);
@@ -241,6 +246,21 @@ impl<'p> Session<'p> {
             }
         }
         s
+    }
+
+    /// Prints the facts of these slots as the schema declares (`percent` slots as `90%`) in the
+    /// trace and the result; without it every fact prints plainly. Printing only: inference is
+    /// the same either way.
+    pub fn set_display(&mut self, display: Arc<SlotDisplay>) {
+        self.display = display;
+    }
+
+    /// How the facts of `entity`'s `slot` print.
+    pub(crate) fn shown(&self, entity: u32, slot: &str) -> Shown {
+        self.mem
+            .entities
+            .get(entity as usize)
+            .map_or(Shown::Plain, |e| self.display.of(&e.kind, slot))
     }
 
     /// Adds a note that does not come from a rule (e.g. from the problem loader).
@@ -690,6 +710,7 @@ impl<'p> Session<'p> {
             slot: r.slot.clone(),
             value: fact.map(|f| f.value.clone()),
             provenance: fact.map(|f| f.provenance.clone()),
+            shown: self.shown(r.entity, &r.slot),
         }
     }
 
@@ -757,6 +778,7 @@ impl<'p> Session<'p> {
                             value: v,
                             previous: w.previous,
                             changed: w.changed,
+                            shown: self.shown(*entity, &slot_name),
                         });
                     }
                     Err(m) => self.skip(&mut effects, &action.text, &rule.name, m),
@@ -782,6 +804,7 @@ impl<'p> Session<'p> {
                             value: v,
                             previous: w.previous,
                             changed: w.changed,
+                            shown: self.shown(planner, &slot_name),
                         });
                     }
                     Err(m) => self.skip(&mut effects, &action.text, &rule.name, m),

@@ -6,6 +6,7 @@
 use serde::Serialize;
 
 use super::compile::Support;
+use super::shown::Shown;
 use super::value::{EntityRef, Location, Name, NodeRef, Provenance, Value};
 
 /// A fact as it stood when read (or at the end of inference, in [`super::Inference::facts`]).
@@ -19,6 +20,8 @@ pub struct FactView {
     /// `None` when the fact was read but not known.
     pub value: Option<Value>,
     pub provenance: Option<Provenance>,
+    /// How its slot prints (the schema's `percent` slots as percentages).
+    pub shown: Shown,
 }
 
 impl FactView {
@@ -31,8 +34,17 @@ impl FactView {
         }
     }
 
-    /// The value as a person reads it (`350 g`), or `unknown`.
+    /// The value as a person reads it (`350 g`, `90%` for a percent slot), or `unknown`.
     pub fn text(&self) -> String {
+        match &self.value {
+            Some(v) => self.shown.text(v),
+            None => "unknown".to_string(),
+        }
+    }
+
+    /// The value as [`Value`] prints it, whatever the slot's type: JSON's `text`, which keeps
+    /// its documented form (`0.9`, not `90%`).
+    fn plain_text(&self) -> String {
         match &self.value {
             Some(v) => v.to_string(),
             None => "unknown".to_string(),
@@ -48,7 +60,7 @@ impl Serialize for FactView {
         st.serialize_field("entity", &self.entity)?;
         st.serialize_field("slot", &self.slot)?;
         st.serialize_field("value", &self.value)?;
-        st.serialize_field("text", &self.text())?;
+        st.serialize_field("text", &self.plain_text())?;
         st.serialize_field("provenance", &self.provenance)?;
         st.end()
     }
@@ -75,12 +87,17 @@ pub enum Effect {
         previous: Option<Value>,
         /// False when the fact already had this value.
         changed: bool,
+        /// How the fact's slot prints (not serialised: JSON keeps plain numbers).
+        #[serde(skip)]
+        shown: Shown,
     },
     Set {
         param: String,
         value: Value,
         previous: Option<Value>,
         changed: bool,
+        #[serde(skip)]
+        shown: Shown,
     },
     Suggested {
         node: NodeRef,

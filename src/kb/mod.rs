@@ -15,7 +15,9 @@ use std::sync::Arc;
 
 use crate::dsl::ast::{EntityKind, Item, SourceFile, Span};
 use crate::engine::text::expr_text;
-use crate::engine::{CompileEnv, LineIndex, Location, Program, Registry, RuleSource, constant};
+use crate::engine::{
+    CompileEnv, LineIndex, Location, Program, Registry, RuleSource, SlotDisplay, constant,
+};
 use crate::taxonomy::{Taxonomies, TaxonomyBlock};
 
 pub use library::{FrictionEntry, FrictionTable, KindSchema, LibraryEntity, LibraryFact, SlotInfo};
@@ -55,6 +57,8 @@ pub struct KnowledgeBase {
     materials: BTreeMap<String, LibraryEntity>,
     friction: FrictionTable,
     schema: BTreeMap<String, KindSchema>,
+    /// How the schema's slots print, read from their types once.
+    display: Arc<SlotDisplay>,
     warnings: Vec<Issue>,
     /// Warnings of the checker and the build, pointing into `sources`.
     diagnostics: Vec<crate::dsl::diagnostic::Diagnostic>,
@@ -266,6 +270,11 @@ impl KnowledgeBase {
 
         let (errors, warnings): (Vec<Issue>, Vec<Issue>) =
             issues.into_iter().partition(|i| !i.warning);
+        let display = Arc::new(SlotDisplay::from_types(schema.values().flat_map(|k| {
+            k.slots
+                .iter()
+                .map(|s| (k.kind.as_str(), s.name.as_str(), s.ty.as_str()))
+        })));
         match program {
             Some(program) if errors.is_empty() => Ok(KnowledgeBase {
                 files,
@@ -275,6 +284,7 @@ impl KnowledgeBase {
                 materials,
                 friction,
                 schema,
+                display,
                 warnings,
                 diagnostics: Vec::new(),
                 sources: crate::dsl::source::SourceMap::new(),
@@ -295,6 +305,11 @@ impl KnowledgeBase {
     /// The compiled rules.
     pub fn program(&self) -> &Program {
         &self.program
+    }
+
+    /// How facts print, from the schema's slot types: `percent` slots as percentages.
+    pub fn slot_display(&self) -> &Arc<SlotDisplay> {
+        &self.display
     }
 
     /// A hand of the library.

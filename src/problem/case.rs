@@ -190,7 +190,7 @@ pub fn run_case(
                 let fired = inf.fired(&rule.name);
                 let actual = match (fired, inf.trace.rule(&rule.name).and_then(|r| r.last_failure.as_ref())) {
                     (true, _) => "fired".to_string(),
-                    (false, Some(f)) => format!("did not fire: {f}"),
+                    (false, Some(f)) => format!("did not fire: {}", f.text(&inf.display)),
                     (false, None) => "did not fire".to_string(),
                 };
                 let expected = if *negated { "not fired" } else { "fired" };
@@ -280,9 +280,9 @@ pub fn run_case(
                     _ => None,
                 };
                 let actual = match (&result, lhs) {
-                    (_, Some((t, Ok(v)))) => format!("{t} = {v}"),
+                    (_, Some((t, Ok(v)))) => format!("{t} = {}", inf.display.of_fact(&t).text(&v)),
                     (_, Some((t, Err(m)))) => format!("{t}: {m}"),
-                    (Ok(v), None) => format!("{v}"),
+                    (Ok(v), None) => inf.display.of_fact(&expr_text(expr)).text(v),
                     (Err(m), None) => m.clone(),
                 };
                 check(matches!(result, Ok(Value::Bool(true))), expr_text(expr), actual);

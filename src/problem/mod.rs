@@ -318,6 +318,7 @@ impl Problem {
     /// are its first notes.
     pub fn session<'k>(&self, kb: &'k KnowledgeBase) -> Session<'k> {
         let mut s = Session::new(kb.program(), &self.input);
+        s.set_display(kb.slot_display().clone());
         for n in &self.notes {
             s.note(n.clone());
         }

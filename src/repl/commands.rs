@@ -297,7 +297,8 @@ impl Session {
         })?;
         let col = u32::try_from(input[..value_at].chars().count() + 1 + leading(value_text))
             .unwrap_or(u32::MAX);
-        let shown = value.to_string();
+        let slot_shown = self.kb.kb.slot_display().of(kind, slot);
+        let shown = slot_shown.text(&value);
         // The new `set` replaces an earlier one of the slot; a mass replaces a density set
         // before it, and the other way round (the two would contradict each other).
         let before = self.overrides.clone();
@@ -353,7 +354,11 @@ impl Session {
         self.changed();
         let mut out = format!("{kind}.{slot} = {shown}");
         if let Some(old) = replaced {
-            let _ = write!(out, " (replaces the earlier `set` to {})", old.value);
+            let _ = write!(
+                out,
+                " (replaces the earlier `set` to {})",
+                slot_shown.text(&old.value)
+            );
         }
         if let Some(old) = dropped {
             let _ = write!(

@@ -78,7 +78,7 @@ pub(crate) fn why_fact(inf: &Inference, symbols: &Symbols, name: &str) -> Option
         let _ = writeln!(out, "  rule {r} ({}) derives it:", rep.info.location);
         match (&rep.last_failure, rep.fired.is_empty()) {
             (Some(f), _) => {
-                let _ = writeln!(out, "      did not fire: {f}");
+                let _ = writeln!(out, "      did not fire: {}", f.text(&inf.display));
             }
             (None, true) => {
                 let _ = writeln!(out, "      did not fire");

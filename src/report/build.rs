@@ -42,18 +42,22 @@ fn effect_text(e: &Effect) -> String {
             fact,
             value,
             changed,
+            shown,
             ..
         } => format!(
-            "derive {fact} = {value}{}",
+            "derive {fact} = {}{}",
+            shown.text(value),
             if *changed { "" } else { " (unchanged)" }
         ),
         Effect::Set {
             param,
             value,
             changed,
+            shown,
             ..
         } => format!(
-            "set {param} = {value}{}",
+            "set {param} = {}{}",
+            shown.text(value),
             if *changed { "" } else { " (unchanged)" }
         ),
         Effect::Suggested { node, cf: v } => format!("suggest {node} cf {}", num(*v)),
@@ -353,7 +357,12 @@ fn runner_up(inf: &Inference) -> Option<RunnerUp> {
                     c.map(|v| format!(" cf {}", num(v))).unwrap_or_default()
                 ),
                 detail: Some(match failure {
-                    Some(f) => format!("condition {} `{}`: {}", f.condition, f.text, f.detail),
+                    Some(f) => format!(
+                        "condition {} `{}`: {}",
+                        f.condition,
+                        f.text,
+                        f.detail.text(&inf.display)
+                    ),
                     None => "its conditions held, but it did not fire".into(),
                 }),
             }),
