@@ -15,6 +15,11 @@ pub fn num(v: f64) -> String {
     format_number(clean(v), 4)
 }
 
+/// A belief in a table or a column: three decimals, so the column aligns (`0.994`, `0.984`).
+pub fn belief(v: f64) -> String {
+    crate::engine::render::belief_cell(clean(v))
+}
+
 /// A certainty factor with its sign: `+0.5`, `-0.4`.
 pub fn cf(v: f64) -> String {
     let s = format_number(clean(v), 3);
@@ -201,6 +206,10 @@ mod tests {
         assert_eq!(point_mm(&[-5.759e-11, 0.0, 0.0]), "(0, 0, 0) mm");
         assert_eq!(mm(0.0813), "81.3 mm");
         assert_eq!(deg(std::f64::consts::FRAC_PI_4), "45 deg");
+        assert_eq!(belief(0.9839), "0.984");
+        assert_eq!(belief(0.8), "0.800");
+        assert_eq!(belief(-0.1429), "-0.143");
+        assert_eq!(belief(-0.0001), "0.000");
         assert_eq!(cf(0.5), "+0.5");
         assert_eq!(cf(-0.4), "-0.4");
         assert_eq!(percent(0.0176), "1.8%");

@@ -5,7 +5,7 @@
 
 use std::fmt::Write as _;
 
-use super::format::{cf, deg, num, xml, xml_rich};
+use super::format::{belief, cf, deg, num, xml, xml_rich};
 use super::markdown::{object_name, tree_text};
 use super::model::{FiringRow, PlanPart, Report};
 use super::svg;
@@ -367,7 +367,7 @@ pub fn render(r: &Report) -> String {
             vec![
                 ("num", g.rank.to_string()),
                 ("", esc(&g.title)),
-                ("num", esc(&num(g.belief))),
+                ("num", esc(&belief(g.belief))),
                 ("", esc(&g.realisation)),
                 ("", esc(&g.status)),
             ]

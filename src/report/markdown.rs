@@ -6,7 +6,7 @@
 
 use std::fmt::Write as _;
 
-use super::format::{cf, deg, md, md_code, md_rich, num};
+use super::format::{belief, cf, deg, md, md_code, md_rich, num};
 use super::model::{FiringRow, NodeState, Report, Tree};
 use super::svg;
 
@@ -108,7 +108,8 @@ pub fn tree_text(t: &Tree) -> String {
             _ => String::new(),
         };
         let belief = if n.is_grasp || n.belief.abs() > 1e-12 {
-            num(n.belief)
+            // Right-aligned: a minus sign does not shift the digits.
+            format!("{:>6}", belief(n.belief))
         } else {
             String::new()
         };
@@ -343,7 +344,7 @@ pub fn render(r: &Report, opts: &MarkdownOptions) -> Markdown {
             vec![
                 g.rank.to_string(),
                 md(&g.title),
-                num(g.belief),
+                belief(g.belief),
                 md(&g.realisation),
                 md(&g.status),
             ]
