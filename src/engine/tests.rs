@@ -1046,3 +1046,148 @@ fn a_session_continues_after_a_new_fact() {
     assert_eq!(&*third.chosen.as_ref().unwrap().node.node, "power_sphere");
     assert!(third.ranked_grasp("tripod").unwrap().excluded);
 }
+
+// ---------------------------------------------------------------------------------------------
+// How facts print
+
+#[test]
+fn percent_slots_print_as_percentages_and_infer_the_same() {
+    let prog = compile(vec![
+        rule("keen")
+            .when(b(BinaryOp::Ge, p("task.dexterity"), u(50.0, "%")))
+            .derive("task.share", p("task.dexterity"))
+            .suggest("t.precision", 0.5),
+        rule("fine")
+            .when(b(BinaryOp::Gt, p("task.dexterity"), u(75.0, "%")))
+            .suggest("t.precision", 0.8),
+        rule("loose")
+            .when(b(BinaryOp::Gt, p("task.looseness"), n(0.7)))
+            .suggest("t.power", 0.3),
+    ]);
+    let inp = input(&[
+        ("task", "dexterity", Value::scalar(0.6)),
+        ("task", "looseness", Value::scalar(0.6)),
+    ]);
+    let display = SlotDisplay::from_types([
+        ("task", "dexterity", "percent"),
+        ("task", "share", "percent"),
+        ("task", "looseness", "dimensionless"),
+    ]);
+    let mut s = Session::new(&prog, &inp);
+    s.set_display(Arc::new(display));
+    let shown = s.finish(&(), &RunOptions::default()).unwrap();
+    let plain = infer(&prog, &inp);
+
+    // Printing only: the same firings, beliefs, facts and JSON.
+    assert_eq!(
+        serde_json::to_string(&shown).unwrap(),
+        serde_json::to_string(&plain).unwrap()
+    );
+    assert_eq!(
+        shown.fact("task.share").unwrap().value,
+        Some(Value::scalar(0.6))
+    );
+
+    assert_eq!(shown.fact("task.dexterity").unwrap().text(), "60%");
+    assert_eq!(shown.fact("task.share").unwrap().text(), "60%");
+    assert_eq!(shown.fact("task.looseness").unwrap().text(), "0.6");
+    assert_eq!(plain.fact("task.dexterity").unwrap().text(), "0.6");
+
+    let keen = shown.trace.firings.first().unwrap();
+    let text = render::firing_text(keen, "");
+    assert!(text.contains("  task.dexterity = 60%  (given)"), "{text}");
+    assert!(text.contains("  derive task.share = 60%\n"), "{text}");
+
+    let failure = |inf: &Inference, rule: &str| {
+        inf.trace
+            .rule(rule)
+            .and_then(|r| r.last_failure.clone())
+            .unwrap()
+    };
+    // The literal is 75%: the actual value prints the same way, and nothing is repeated.
+    assert_eq!(
+        failure(&shown, "fine").detail.text(&shown.display),
+        "task.dexterity is 60%, needs > 75%"
+    );
+    // A slot that is not `percent` prints plainly, and so does the rule's fraction.
+    assert_eq!(
+        failure(&shown, "loose").detail.text(&shown.display),
+        "task.looseness is 0.6, needs > 0.7"
+    );
+    // Without the schema's types (or through Display), every value prints plainly.
+    assert_eq!(
+        failure(&plain, "fine").to_string(),
+        failure(&shown, "fine").to_string()
+    );
+    assert!(
+        failure(&plain, "fine")
+            .to_string()
+            .ends_with("task.dexterity is 0.6, needs > 75% (= 0.75)")
+    );
+    let wn = shown.why_not("t.power").unwrap().to_string();
+    assert!(wn.contains("task.looseness is 0.6, needs > 0.7\n"), "{wn}");
+}
+
+#[test]
+fn a_failed_comparison_prints_both_sides_as_its_fact_prints() {
+    let display = SlotDisplay::from_types([("task", "dexterity", "percent")]);
+    let cmp = |lhs: &str, rhs: &str, actual: f64, required: f64| {
+        FailureDetail::Comparison {
+            lhs: Name::from(lhs),
+            op: ">",
+            rhs: Name::from(rhs),
+            actual: Value::scalar(actual),
+            required: Value::scalar(required),
+        }
+        .text(&display)
+    };
+    assert_eq!(
+        cmp("task.dexterity", "70%", 0.6, 0.7),
+        "task.dexterity is 60%, needs > 70%"
+    );
+    // A rule that wrote the fraction, or a constant: the required value in the slot's form.
+    assert_eq!(
+        cmp("task.dexterity", "0.7", 0.6, 0.7),
+        "task.dexterity is 60%, needs > 0.7 (= 70%)"
+    );
+    assert_eq!(
+        cmp("task.dexterity", "high_dexterity", 0.6, 0.125),
+        "task.dexterity is 60%, needs > high_dexterity (= 12.5%)"
+    );
+    // The fact on the right.
+    assert_eq!(
+        cmp("75%", "task.dexterity", 0.75, 0.6),
+        "75% is 75%, needs > task.dexterity (= 60%)"
+    );
+    // An expression of the fact is not the fact: plain.
+    assert_eq!(
+        cmp("task.dexterity * 2", "1", 1.2, 1.0),
+        "task.dexterity * 2 is 1.2, needs > 1"
+    );
+    let membership = FailureDetail::Membership {
+        lhs: Name::from("task.dexterity"),
+        rhs: Name::from("30% .. 50%"),
+        actual: Value::scalar(0.6),
+        allowed: Value::range(Value::scalar(0.3), Value::scalar(0.5)),
+    };
+    assert_eq!(
+        membership.text(&display),
+        "task.dexterity is 60%, not in 30% .. 50%"
+    );
+    let either = FailureDetail::NoneHolds {
+        parts: vec![
+            FailureDetail::Comparison {
+                lhs: Name::from("task.dexterity"),
+                op: ">=",
+                rhs: Name::from("70%"),
+                actual: Value::scalar(0.6),
+                required: Value::scalar(0.7),
+            },
+            membership,
+        ],
+    };
+    assert_eq!(
+        either.text(&display),
+        "task.dexterity is 60%, needs >= 70%; and task.dexterity is 60%, not in 30% .. 50%"
+    );
+}
