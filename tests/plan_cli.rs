@@ -402,12 +402,12 @@ fn a_bad_size_or_mass_is_refused_at_its_own_value() {
         ),
         (
             "shape box(size: [40 mm, 50 mm, 60 mm])\n  mass -1 g",
-            "`mass` must be positive",
+            "mass must be positive",
             "size.grasp:3:8",
         ),
         (
             "shape box(size: [40 mm, 50 mm, 60 mm])\n  density 0 kg/m^3",
-            "`density` must be positive",
+            "density must be positive",
             "size.grasp:3:11",
         ),
     ] {

@@ -47,7 +47,7 @@ fn positive(
     } else {
         Err(ctx.invalid(
             p.value.span,
-            format!("`{}` must be positive, got {q}", p.key.name),
+            format!("{} must be positive, got {q}", p.key.name),
         ))
     }
 }
