@@ -122,16 +122,19 @@ fn bench(c: &mut Criterion) {
             )
         });
         let text_only = PlanOptions { drawing: false };
-        g.bench_function(format!("{name}: load + infer + plan without drawing"), |b| {
-            b.iter(|| {
-                let loaded = load_file(black_box(&problem), &kb, &reg, &opts).expect("loads");
-                let inf = loaded
-                    .problem
-                    .infer(&kb, &RunOptions::default())
-                    .expect("infers");
-                plan_with(&loaded.problem, &inf, &text_only).expect("plans")
-            })
-        });
+        g.bench_function(
+            format!("{name}: load + infer + plan without drawing"),
+            |b| {
+                b.iter(|| {
+                    let loaded = load_file(black_box(&problem), &kb, &reg, &opts).expect("loads");
+                    let inf = loaded
+                        .problem
+                        .infer(&kb, &RunOptions::default())
+                        .expect("infers");
+                    plan_with(&loaded.problem, &inf, &text_only).expect("plans")
+                })
+            },
+        );
     }
     g.finish();
     let _ = std::fs::remove_dir_all(&dir);

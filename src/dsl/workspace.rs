@@ -6,6 +6,7 @@ use std::fs;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
+use super::ast::SourceFile;
 use super::check::{self, CheckEnv, CheckInput, Symbols};
 use super::diagnostic::{self, Diagnostic};
 use super::format::format_file;
@@ -184,43 +185,121 @@ pub fn check_paths(
     context: &[(String, String)],
     env: &CheckEnv,
 ) -> Result<CheckReport, WorkspaceError> {
+    let context: Vec<ContextFile<'_>> = context
+        .iter()
+        .map(|(name, text)| ContextFile {
+            name,
+            text,
+            ast: None,
+        })
+        .collect();
+    check_paths_with(paths, &context, env)
+}
+
+/// A context file of [`check_paths_with`]: its name and text, and its tree when the caller has
+/// already parsed the text (the knowledge base keeps its files' trees).
+#[derive(Clone, Copy, Debug)]
+pub struct ContextFile<'a> {
+    pub name: &'a str,
+    pub text: &'a str,
+    /// The tree [`parse`] gives for `text`; `None` to have it parsed here.
+    pub ast: Option<&'a SourceFile>,
+}
+
+/// One file of a check: read and parsed here, or a context file whose tree was given.
+struct Entry<'a> {
+    checked: bool,
+    id: FileId,
+    kind: FileKind,
+    given: Option<&'a SourceFile>,
+    loaded: Option<LoadedFile>,
+}
+
+impl Entry<'_> {
+    fn ast(&self) -> Option<&SourceFile> {
+        self.given.or_else(|| {
+            self.loaded
+                .as_ref()
+                .and_then(|f| f.parsed.as_ref())
+                .map(|p| &p.ast)
+        })
+    }
+
+    fn diagnostics(&self) -> &[Diagnostic] {
+        self.loaded.as_ref().map_or(&[], |f| &f.diagnostics)
+    }
+}
+
+/// [`check_paths`] with context files that may come parsed: a context file's own diagnostics
+/// are never reported, so a tree given for its text stands in for parsing it again (planning a
+/// problem would otherwise re-parse the whole knowledge base each time).
+pub fn check_paths_with(
+    paths: &[PathBuf],
+    context: &[ContextFile<'_>],
+    env: &CheckEnv,
+) -> Result<CheckReport, WorkspaceError> {
     let targets = collect_files(paths)?;
     let mut map = SourceMap::new();
-    let mut loaded = Vec::new();
-    for (name, text) in context {
+    let mut entries: Vec<Entry<'_>> = Vec::new();
+    for c in context {
         let replaced = targets
             .iter()
-            .any(|t| t.ends_with(Path::new(name)) && !name.is_empty());
-        if !replaced {
-            loaded.push((
-                false,
-                load_bytes(&mut map, name, Path::new(name), text.as_bytes()),
-            ));
+            .any(|t| t.ends_with(Path::new(c.name)) && !c.name.is_empty());
+        if replaced {
+            continue;
         }
+        let kind = FileKind::from_name(c.name);
+        // A given tree is used only for text `load_bytes` would accept as it is.
+        let accepted = c
+            .ast
+            .and_then(|ast| decode(c.text.as_bytes()).text.map(|t| (ast, t)));
+        let entry = match accepted {
+            Some((ast, text)) => Entry {
+                checked: false,
+                id: map.add(c.name, text),
+                kind,
+                given: Some(ast),
+                loaded: None,
+            },
+            None => {
+                let f = load_bytes(&mut map, c.name, Path::new(c.name), c.text.as_bytes());
+                Entry {
+                    checked: false,
+                    id: f.id,
+                    kind: f.kind,
+                    given: None,
+                    loaded: Some(f),
+                }
+            }
+        };
+        entries.push(entry);
     }
     for t in &targets {
-        loaded.push((true, load(&mut map, t)?));
+        let f = load(&mut map, t)?;
+        entries.push(Entry {
+            checked: true,
+            id: f.id,
+            kind: f.kind,
+            given: None,
+            loaded: Some(f),
+        });
     }
-    let inputs: Vec<CheckInput<'_>> = loaded
+    let inputs: Vec<CheckInput<'_>> = entries
         .iter()
-        .filter_map(|(_, f)| {
-            f.parsed.as_ref().map(|p| CheckInput {
-                file: f.id,
-                kind: f.kind,
-                ast: &p.ast,
+        .filter_map(|e| {
+            e.ast().map(|ast| CheckInput {
+                file: e.id,
+                kind: e.kind,
+                ast,
             })
         })
         .collect();
     let analysis = check::analyze(&inputs, env);
-    let checked: Vec<FileId> = loaded
+    let checked: Vec<FileId> = entries.iter().filter(|e| e.checked).map(|e| e.id).collect();
+    let mut diagnostics: Vec<Diagnostic> = entries
         .iter()
-        .filter(|(c, _)| *c)
-        .map(|(_, f)| f.id)
-        .collect();
-    let mut diagnostics: Vec<Diagnostic> = loaded
-        .iter()
-        .filter(|(c, _)| *c)
-        .flat_map(|(_, f)| f.diagnostics.iter().cloned())
+        .filter(|e| e.checked)
+        .flat_map(|e| e.diagnostics().iter().cloned())
         .collect();
     diagnostics.extend(
         analysis
