@@ -93,3 +93,45 @@ fn a_context_tree_is_not_used_for_text_the_reader_refuses() {
     assert_eq!(short.diagnostics, long.diagnostics);
     assert_eq!(short.symbols, long.symbols);
 }
+
+#[test]
+fn the_planner_reuses_the_face_pairs_the_rules_asked_for() {
+    use prehensile::engine::RunOptions;
+    use prehensile::planner::plan;
+    use prehensile::problem::{LoadOptions, load_file};
+
+    let reg = registry();
+    let kb = KnowledgeBase::embedded(&reg).expect("loads");
+    let dir = tempfile::tempdir().expect("temp dir");
+    let file = dir.path().join("box.grasp");
+    std::fs::write(
+        &file,
+        "object part {\n  shape box(size: [60 mm, 80 mm, 150 mm])\n  mass 400 g\n  material plastic\n}\n\
+         task carry { force: medium  dexterity: 20%  sensitivity: 20%  acceleration: 1 m/s^2 }\n\
+         hand robotiq_2f85\n\
+         scene table { support: plane(z: 0 mm) }\n",
+    )
+    .expect("writes");
+    let loaded = load_file(&file, &kb, &reg, &LoadOptions::default()).expect("loads");
+    let model = loaded
+        .problem
+        .model
+        .as_ref()
+        .expect("a primitive has a model");
+    assert_eq!(model.kept_answers(), 0);
+    let inf = loaded
+        .problem
+        .infer(&kb, &RunOptions::default())
+        .expect("infers");
+    // The rules of rules/hand.rules called face_pairs(object, ...).
+    assert_eq!(model.kept_answers(), 1);
+    let shared = plan(&loaded.problem, &inf).expect("plans");
+    assert_eq!(model.kept_answers(), 1, "the planner searched again");
+    // The same plan as on a problem whose model kept nothing.
+    let again = load_file(&file, &kb, &reg, &LoadOptions::default()).expect("loads");
+    let fresh = plan(&again.problem, &inf).expect("plans");
+    assert_eq!(
+        shared.to_json().expect("json"),
+        fresh.to_json().expect("json")
+    );
+}

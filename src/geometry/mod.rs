@@ -17,6 +17,7 @@
 //! For three-finger hands, [`contact_triples`] returns contacts for the mechanics layer to rank.
 //! Nothing here depends on `mechanics`: friction enters only as the angles passed in.
 
+mod cache;
 mod convert;
 
 pub mod antipodal;

@@ -8,6 +8,7 @@ use parry3d_f64::math::Pose;
 use parry3d_f64::shape::SharedShape;
 use serde::Serialize;
 
+use super::cache::QueryCache;
 use super::classify::{ClassScore, Classification, ShapeClass, classify};
 use super::convert::{to_pose, to_pv};
 use super::error::{GeometryError, GeometryWarning};
@@ -49,6 +50,8 @@ pub struct ObjectModel {
     obb: OrientedBox,
     classification: Classification,
     warnings: Vec<GeometryWarning>,
+    /// Answers to costly queries asked of this model (empty in a clone).
+    queries: QueryCache,
 }
 
 /// Plain, serialisable facts about an object, for rules and reports.
@@ -132,6 +135,7 @@ impl ObjectModel {
             obb,
             classification,
             warnings: w.into_iter().collect(),
+            queries: QueryCache::default(),
         })
     }
 
@@ -206,6 +210,7 @@ impl ObjectModel {
             obb,
             classification,
             warnings,
+            queries: QueryCache::default(),
         })
     }
 
@@ -270,6 +275,16 @@ impl ObjectModel {
 
     pub fn warnings(&self) -> &[GeometryWarning] {
         &self.warnings
+    }
+
+    pub(crate) fn queries(&self) -> &QueryCache {
+        &self.queries
+    }
+
+    /// How many answers to costly queries (gripper face-pair searches, one per distinct set of
+    /// parameters) this model keeps for the next asker.
+    pub fn kept_answers(&self) -> usize {
+        self.queries.len()
     }
 
     /// The exact surface (the primitive itself, or the mesh) and its pose, in parry's types.

@@ -16,6 +16,9 @@ use geo::{
 use geo::{MultiPolygon, Point, Polygon};
 use nalgebra::{Point3, Vector3};
 
+use std::sync::Arc;
+
+use super::cache::PairsKey;
 use super::convert::orthonormal_basis;
 use super::error::GeometryError;
 use super::facets::{Facet, facets_min_area};
@@ -49,8 +52,26 @@ fn is_true_face(p: &Primitive, axis: &Vector3<f64>, f: &Facet) -> bool {
 
 /// The facets a pad of `pad` can rest on (at least [`min_pad_facet_area`], the
 /// [`MAX_PAIR_FACETS`] largest, a primitive's true planes only) and the face pairs among them:
-/// the search the planner and the `face_pairs` builtin share, bounded on any mesh.
+/// the search the planner and the `face_pairs` builtin share, bounded on any mesh. The model
+/// keeps the answer: asked again with the same parameters, it is returned without searching.
 pub fn gripper_face_pairs(
+    model: &ObjectModel,
+    angle_tolerance: f64,
+    pad: [f64; 2],
+    params: &FacePairParams,
+) -> Result<(Vec<Facet>, FacePairSearch), GeometryError> {
+    // The builtin and the planner ask this of the same model: the second asks for free.
+    let key = PairsKey::new(angle_tolerance, pad, params);
+    if let Some(kept) = model.queries().gripper_pairs(&key) {
+        return Ok((*kept).clone());
+    }
+    let answer = search_gripper_pairs(model, angle_tolerance, pad, params)?;
+    let answer = Arc::new(answer);
+    model.queries().keep_gripper_pairs(key, answer.clone());
+    Ok(Arc::unwrap_or_clone(answer))
+}
+
+fn search_gripper_pairs(
     model: &ObjectModel,
     angle_tolerance: f64,
     pad: [f64; 2],
