@@ -71,10 +71,17 @@ pub fn read_mesh_file(path: &Path) -> Result<RawMesh, GeometryError> {
 }
 
 /// The first `v` line of an OBJ file with a non-finite coordinate, numbered from 0 in file order.
+/// A line counts as a `v` line when its first whitespace-separated word is `v`, in the text as
+/// decoded with replacement characters.
 fn obj_non_finite(bytes: &[u8]) -> Option<MeshError> {
-    let text = String::from_utf8_lossy(bytes);
     let mut index = 0usize;
-    for line in text.lines() {
+    // Splitting at `\n` first decodes each line as decoding the whole text would: no UTF-8
+    // sequence spans a newline byte.
+    for raw in bytes.split(|&b| b == b'\n') {
+        if !may_be_vertex_line(raw) {
+            continue;
+        }
+        let line = String::from_utf8_lossy(raw);
         let mut words = line.split_whitespace();
         if words.next() != Some("v") {
             continue;
@@ -94,6 +101,24 @@ fn obj_non_finite(bytes: &[u8]) -> Option<MeshError> {
         index += 1;
     }
     None
+}
+
+/// False when the line's first word is certainly not `v`, judged on its bytes: after ASCII
+/// blanks (all of them Unicode whitespace), an ASCII byte other than `v`, or `v` and then an
+/// ASCII non-blank (`vt`, `vn`). Anything else (non-ASCII bytes included) is decided by the
+/// exact test on the decoded line. Saves decoding and splitting the faces, normals and
+/// texture coordinates, most of a file.
+fn may_be_vertex_line(line: &[u8]) -> bool {
+    let blank = |b: u8| matches!(b, b'\t' | b'\n' | 0x0b | 0x0c | b'\r' | b' ');
+    let Some(start) = line.iter().position(|&b| !blank(b)) else {
+        return false;
+    };
+    match (line.get(start), line.get(start + 1)) {
+        (Some(b'v'), Some(&next)) => !next.is_ascii() || blank(next),
+        (Some(b'v'), None) => true,
+        (Some(first), _) => !first.is_ascii(),
+        (None, _) => false,
+    }
 }
 
 /// Parses mesh bytes of a known format. The error is the loader's message.
@@ -229,6 +254,81 @@ fn read_ply(bytes: &[u8]) -> Result<RawMesh, String> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// The first non-finite `v` line the straightforward way: decode, split lines, split words.
+    fn non_finite_plainly(bytes: &[u8]) -> Option<MeshError> {
+        let text = String::from_utf8_lossy(bytes);
+        let mut index = 0usize;
+        for line in text.lines() {
+            let mut words = line.split_whitespace();
+            if words.next() != Some("v") {
+                continue;
+            }
+            let c: Vec<f64> = words.take(3).filter_map(|w| w.parse().ok()).collect();
+            if c.len() == 3 && c.iter().any(|x| !x.is_finite()) {
+                return Some(MeshError::NonFinite {
+                    vertex: index,
+                    x: c[0],
+                    y: c[1],
+                    z: c[2],
+                });
+            }
+            index += 1;
+        }
+        None
+    }
+
+    #[test]
+    fn non_finite_vertices_are_found_in_file_order() {
+        let cases: [&[u8]; 12] = [
+            b"v 0 0 0\nv 1 inf 0\nf 1 2 1\n",
+            b"vt 0 nan\nvn 0 0 inf\nv 0 0 0\n v 1 2 NaN\n",
+            b"v 0 0 0\r\nv\t1e400 0 0\r\n",
+            b"\x0bv 0 0 0\n\x0cv -inf 0 0\n",
+            b"v 0 0\nv 1 2 x 3\nv 1 nan\n",
+            b"v\xc2\xa01 2 inf\nv 0 0 0\nv 1 1 infinity\n",
+            b"\xc2\xa0v 1 2 inf\n",
+            b"v\xff 1 2 inf\nv 1 2 inf\n",
+            b"\xe2\x80\nv 1 2 inf\n",
+            b"v\n\nv 0 0 0 0\n# v 1 1 inf\nv 0 0 inf",
+            b"vv 1 1 inf\nv1 1 inf\nv 2 2 inf\n",
+            b"f 1 2 3\no x\ng y\n   \n",
+        ];
+        for bytes in cases {
+            // Compared as text: a NaN coordinate is not equal to itself.
+            assert_eq!(
+                format!("{:?}", obj_non_finite(bytes)),
+                format!("{:?}", non_finite_plainly(bytes)),
+                "{:?}",
+                String::from_utf8_lossy(bytes)
+            );
+        }
+        assert!(matches!(
+            obj_non_finite(cases[1]),
+            Some(MeshError::NonFinite { vertex: 1, .. })
+        ));
+    }
+
+    proptest::proptest! {
+        #[test]
+        fn the_byte_scan_finds_what_the_plain_scan_finds(
+            lines in proptest::collection::vec(
+                proptest::sample::select(vec![
+                    "v 0 0 0", "v 1 inf 0", "vt 0 nan", "vn 0 0 inf", " v 1 2 nan", "\tv 1e999 0 0",
+                    "v 1 2", "f 1 2 3", "# v inf inf inf", "v\u{a0}1 2 inf", "\u{a0}v 1 1 nan",
+                    "v\u{2003}nan 0 0", "", "   ", "v", "vx 1 2 inf", "v 1 2 3 inf",
+                ]),
+                0..12,
+            ),
+            crlf in proptest::bool::ANY,
+        ) {
+            let text = lines.join(if crlf { "\r\n" } else { "\n" });
+            proptest::prop_assert_eq!(
+                format!("{:?}", obj_non_finite(text.as_bytes())),
+                format!("{:?}", non_finite_plainly(text.as_bytes()))
+            );
+        }
+    }
 
     #[test]
     fn ascii_stl_without_name() {
