@@ -122,9 +122,14 @@ impl Mesh {
         let topo = Topology::build(&triangles);
         let (body_of, bodies) = bodies(&triangles, vertices.len());
         let winding = orient(&vertices, &mut triangles, &topo);
-        // Orientation changes directions, not adjacency: recompute the per-edge neighbour slots so
-        // edge k of a flipped triangle still names the right neighbour.
-        let topo = Topology::build(&triangles);
+        // Orientation changes directions, not adjacency: a triangle flipped by swapping its last
+        // two corners has its edges 0 and 2 exchanged, so its neighbour slots 0 and 2 swap.
+        let mut topo = topo;
+        for (slots, &was) in topo.adjacency.iter_mut().zip(&winding.was_flipped) {
+            if was {
+                slots.swap(0, 2);
+            }
+        }
 
         let report = MeshReport {
             input_vertices,
@@ -492,6 +497,8 @@ struct Winding {
     flipped: usize,
     inverted: usize,
     unfixable_patches: usize,
+    /// Per triangle: its corners 1 and 2 end up swapped (flipped an odd number of times).
+    was_flipped: Vec<bool>,
 }
 
 /// Makes neighbouring triangles agree within each patch (triangles joined through manifold
@@ -541,12 +548,14 @@ fn orient(vertices: &[Point3<f64>], tris: &mut [[u32; 3]], topo: &Topology) -> W
         }
     }
     let mut flipped = 0;
+    let mut was_flipped = vec![false; n];
     for list in &members {
         let ones = list.iter().filter(|&&t| parity[t as usize] == 1).count();
         let flip_class = if ones * 2 > list.len() { 0 } else { 1 };
         for &t in list {
             if parity[t as usize] == flip_class {
                 tris[t as usize].swap(1, 2);
+                was_flipped[t as usize] = !was_flipped[t as usize];
                 flipped += 1;
             }
         }
@@ -576,6 +585,7 @@ fn orient(vertices: &[Point3<f64>], tris: &mut [[u32; 3]], topo: &Topology) -> W
         if vol < 0.0 {
             for &t in list {
                 tris[t as usize].swap(1, 2);
+                was_flipped[t as usize] = !was_flipped[t as usize];
             }
             inverted += 1;
         }
@@ -584,6 +594,7 @@ fn orient(vertices: &[Point3<f64>], tris: &mut [[u32; 3]], topo: &Topology) -> W
         flipped,
         inverted,
         unfixable_patches: conflict_in_patch.iter().filter(|&&c| c).count(),
+        was_flipped,
     }
 }
 
@@ -629,6 +640,49 @@ mod tests {
         let m = Mesh::new(v, t).unwrap();
         assert_eq!(m.report().inverted_bodies_flipped, 1);
         assert_eq!(m.triangles()[0], [0, 2, 1]);
+    }
+
+    /// The neighbour slots kept through orientation are those a fresh build gives.
+    fn slots_match_a_fresh_build(m: &Mesh) {
+        assert_eq!(m.adjacency(), Topology::build(m.triangles()).adjacency);
+    }
+
+    #[test]
+    fn neighbour_slots_follow_flipped_triangles() {
+        let (v, mut t) = tetra();
+        t[3] = [1, 3, 2];
+        let m = Mesh::new(v.clone(), t).unwrap();
+        assert_eq!(m.report().winding_flipped, 1);
+        slots_match_a_fresh_build(&m);
+        let inside_out: Vec<_> = tetra().1.into_iter().map(|[a, b, c]| [a, c, b]).collect();
+        let m = Mesh::new(v, inside_out).unwrap();
+        assert_eq!(m.report().inverted_bodies_flipped, 1);
+        slots_match_a_fresh_build(&m);
+        // A tessellated cylinder with every third triangle flipped, and an open, non-manifold
+        // and two-body mesh.
+        let p = crate::geometry::Primitive::Cylinder {
+            radius: 0.015,
+            length: 0.1,
+        };
+        let (v, t) = p.tessellate();
+        let t: Vec<_> = t
+            .into_iter()
+            .enumerate()
+            .map(|(i, [a, b, c])| if i % 3 == 0 { [a, c, b] } else { [a, b, c] })
+            .collect();
+        let m = Mesh::new(v.clone(), t.clone()).unwrap();
+        assert!(m.report().winding_flipped > 0);
+        slots_match_a_fresh_build(&m);
+        let mut rough = t[1..].to_vec();
+        rough.push(t[5]);
+        rough.push([t[5][0], t[5][1], t[7][2]]);
+        let n = v.len() as u32;
+        let mut v2 = v.clone();
+        v2.extend(v.iter().map(|p| p + Vector3::new(1.0, 0.0, 0.0)));
+        rough.extend(t.iter().map(|tri| tri.map(|i| i + n)));
+        let m = Mesh::new(v2, rough).unwrap();
+        assert!(m.report().open_edges > 0 && m.report().bodies == 2);
+        slots_match_a_fresh_build(&m);
     }
 
     #[test]
