@@ -34,7 +34,15 @@ const LAYERS: &[(&str, &[&str], &[&str])] = &[
     (
         "geometry",
         &[],
-        &["parry3d-f64", "nalgebra", "geo", "tobj", "stl_io", "ply-rs"],
+        &[
+            "parry3d-f64",
+            "nalgebra",
+            "geo",
+            "tobj",
+            "stl_io",
+            "ply-rs",
+            "foldhash",
+        ],
     ),
     ("mechanics", &["units"], &["clarabel", "nalgebra"]),
     (

@@ -11,6 +11,8 @@
 
 use std::collections::HashMap;
 
+use foldhash::fast::FixedState;
+
 use nalgebra::{Isometry3, Point3, Vector3};
 
 use super::error::{GeometryWarning, MeshError};
@@ -324,7 +326,9 @@ fn weld(points: &[Point3<f64>], tol: f64) -> (Vec<Point3<f64>>, Vec<u32>) {
             (p.z / tol).floor() as i64,
         ]
     };
-    let mut grid: HashMap<[i64; 3], Vec<u32>> = HashMap::new();
+    // 27 lookups per vertex: a fast hash matters (SipHash was most of the weld's cost), and
+    // the grid's iteration order is never used, so the hasher cannot change the result.
+    let mut grid: HashMap<[i64; 3], Vec<u32>, FixedState> = HashMap::default();
     let tol2 = tol * tol;
     for p in points {
         let c = cell(p);
