@@ -1,7 +1,8 @@
 //! Speed of a whole plan: the planner's stages given a loaded problem and its inference, and the
 //! end-to-end path (load, infer, plan) for reference, on a 16k-triangle mesh (the YCB cracker box
 //! when ../shared is present, and a generated 16,384-triangle can always) and on a primitive.
-//! Target: the plan well under 50 ms on the 16k meshes (release).
+//! Target: the plan well under 50 ms on the 16k meshes (release), the drawing (`: drawing`, the
+//! three silhouettes alone) well under 10 ms.
 
 use std::hint::black_box;
 use std::path::{Path, PathBuf};
@@ -10,7 +11,8 @@ use criterion::{Criterion, criterion_group, criterion_main};
 use prehensile::builtins::registry;
 use prehensile::engine::{Inference, RunOptions};
 use prehensile::kb::KnowledgeBase;
-use prehensile::planner::{PlanOptions, plan, plan_file, plan_with};
+use prehensile::planner::collision::Placement;
+use prehensile::planner::{PlanOptions, drawing, plan, plan_file, plan_with};
 use prehensile::problem::{LoadOptions, Problem, load_file};
 
 /// A closed can: `segments` around, `rings` bands up the side, fan caps (2 s (rings + 1)
@@ -125,6 +127,19 @@ fn bench(c: &mut Criterion) {
         g.bench_function(format!("{name}: plan without drawing"), |b| {
             b.iter(|| plan_with(black_box(&problem), black_box(&inf), &text_only).expect("plans"))
         });
+        // The drawing alone (three silhouettes), as the plan computes it.
+        if let Some(model) = problem.model.as_ref() {
+            let placement = Placement::of(&problem, model);
+            g.bench_function(format!("{name}: drawing"), |b| {
+                b.iter(|| {
+                    drawing::of(
+                        black_box(model),
+                        black_box(&placement),
+                        &problem.obstacles,
+                    )
+                })
+            });
+        }
         g.bench_function(format!("{name}: infer + plan"), |b| {
             b.iter(|| {
                 let inf = problem.infer(&kb, &RunOptions::default()).expect("infers");
