@@ -190,18 +190,16 @@ impl View {
             return None;
         }
         // One index per distinct projected point, in sorted order (deterministic, no hashing).
-        let mut order: Vec<usize> = (0..projected.len())
-            .filter(|&i| projected.get(i).is_some_and(|c| c.is_some()))
+        // Equal points may come in either order: they get the same index.
+        let mut order: Vec<(Coord<f64>, usize)> = projected
+            .iter()
+            .enumerate()
+            .filter_map(|(i, c)| Some(((*c)?, i)))
             .collect();
-        let key = |i: usize| projected.get(i).copied().flatten().unwrap_or_default();
-        order.sort_by(|&a, &b| {
-            let (p, q) = (key(a), key(b));
-            p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y))
-        });
+        order.sort_unstable_by(|(p, _), (q, _)| p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y)));
         let mut id = vec![u32::MAX; projected.len()];
         let mut distinct: Vec<Coord<f64>> = Vec::new();
-        for &i in &order {
-            let c = key(i);
+        for &(c, i) in &order {
             if distinct.last() != Some(&c) {
                 distinct.push(c);
             }
@@ -277,15 +275,24 @@ impl View {
                 edges.push(if p < q { (p, q, 1) } else { (q, p, -1) });
             }
         }
-        edges.sort_unstable();
+        // Grouped by lower index first (linear), then each vertex's few edges sorted: the same
+        // order as sorting them all, at a fraction of the cost.
+        let (mut edges, start) = grouped(&edges, self.points.len(), |e| e.0 as usize);
         let mut directed: Vec<(u32, u32)> = Vec::new();
-        for group in edges.chunk_by(|a, b| (a.0, a.1) == (b.0, b.1)) {
-            let Some(&(p, q, _)) = group.first() else {
+        for w in start.windows(2) {
+            let &[a, b] = w else { continue };
+            let Some(of_vertex) = edges.get_mut(a..b) else {
                 continue;
             };
-            let net: i32 = group.iter().map(|e| e.2).sum();
-            let edge = if net > 0 { (p, q) } else { (q, p) };
-            directed.extend(std::iter::repeat_n(edge, net.unsigned_abs() as usize));
+            of_vertex.sort_unstable();
+            for group in of_vertex.chunk_by(|a, b| a.1 == b.1) {
+                let Some(&(p, q, _)) = group.first() else {
+                    continue;
+                };
+                let net: i32 = group.iter().map(|e| e.2).sum();
+                let edge = if net > 0 { (p, q) } else { (q, p) };
+                directed.extend(std::iter::repeat_n(edge, net.unsigned_abs() as usize));
+            }
         }
         directed
     }
@@ -344,10 +351,18 @@ impl View {
                 }
             }
         }
-        crossings.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
-        for line in crossings.chunk_by(|a, b| a.0 == b.0) {
+        // Rows are grouped by a counting sort and only each row's few entries compared: sorting
+        // the tens of thousands of pieces whole took most of the drawing's time.
+        let n_rows = rows as usize;
+        let (mut crossings, starts) = grouped(&crossings, n_rows, |c| c.0 as usize);
+        for w in starts.windows(2) {
+            let &[a, b] = w else { continue };
+            let Some(line) = crossings.get_mut(a..b) else {
+                continue;
+            };
+            line.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.2.cmp(&b.2)));
             let (mut winding, mut entered) = (0, 0.0);
-            for &(j, x, w) in line {
+            for &(j, x, w) in line.iter() {
                 let before = winding;
                 winding += w;
                 if before <= 0 && winding > 0 {
@@ -357,34 +372,44 @@ impl View {
                 }
             }
         }
-        // Spans of a row that touch (up to rounding) are one.
-        spans.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
+        // Spans of a row that touch (up to rounding) are one; one of no width (an edge seen
+        // end-on) covers nothing.
+        let (mut spans, starts) = grouped(&spans, n_rows, |s| s.0 as usize);
         let gap = 1e-9 * self.size;
-        let mut merged: Vec<(u32, f64, f64)> = Vec::with_capacity(spans.len());
-        for &(j, x0, x1) in &spans {
-            match merged.last_mut() {
-                Some(last) if last.0 == j && x0 <= last.2 + gap => last.2 = last.2.max(x1),
-                _ => merged.push((j, x0, x1)),
+        let mut merged: Vec<(u32, f64, f64)> = Vec::with_capacity(n_rows);
+        let mut row_start = Vec::with_capacity(n_rows + 1);
+        let mut this_row: Vec<(u32, f64, f64)> = Vec::new();
+        for w in starts.windows(2) {
+            row_start.push(merged.len());
+            let &[a, b] = w else { continue };
+            let Some(row) = spans.get_mut(a..b) else {
+                continue;
+            };
+            row.sort_unstable_by(|a, b| a.1.total_cmp(&b.1));
+            this_row.clear();
+            for &(j, x0, x1) in row.iter() {
+                match this_row.last_mut() {
+                    Some(last) if x0 <= last.2 + gap => last.2 = last.2.max(x1),
+                    _ => this_row.push((j, x0, x1)),
+                }
             }
+            merged.extend(this_row.iter().filter(|s| s.2 > s.1));
         }
+        row_start.push(merged.len());
         // The outline of the rows' rectangles, counter-clockwise: up their right sides, down
         // their left sides, and along each line between rows where one side only is covered.
-        let mut ends: Vec<((u32, f64), (u32, f64))> = Vec::with_capacity(3 * merged.len());
+        let mut ends: Vec<(Corner, Corner)> = Vec::with_capacity(3 * merged.len());
         for &(j, x0, x1) in &merged {
             ends.push(((j, x1), (j + 1, x1)));
             ends.push(((j + 1, x0), (j, x0)));
         }
         let of_row = |j: u32| {
-            let from = merged.partition_point(|s| s.0 < j);
-            let to = merged.partition_point(|s| s.0 <= j);
+            let from = row_start.get(j as usize).copied().unwrap_or(0);
+            let to = row_start.get(j as usize + 1).copied().unwrap_or(0);
             merged.get(from..to).unwrap_or(&[])
         };
-        let mut lines: Vec<u32> = merged.iter().flat_map(|s| [s.0, s.0 + 1]).collect();
-        lines.dedup();
-        lines.sort_unstable();
-        lines.dedup();
         let mut xs = Vec::new();
-        for line in lines {
+        for line in 0..=rows {
             let below = line.checked_sub(1).map(of_row).unwrap_or(&[]);
             for (x0, x1, rightwards) in one_sided(below, of_row(line), &mut xs) {
                 ends.push(if rightwards {
@@ -394,25 +419,139 @@ impl View {
                 });
             }
         }
-        // One index per distinct corner.
-        let order = |p: &(u32, f64), q: &(u32, f64)| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1));
-        let mut corners: Vec<(u32, f64)> = ends.iter().flat_map(|&(p, q)| [p, q]).collect();
-        corners.sort_by(order);
-        corners.dedup_by(|p, q| order(p, q).is_eq());
-        let index = |p: &(u32, f64)| corners.binary_search_by(|c| order(c, p)).ok();
-        let edges: Vec<(u32, u32)> = ends
-            .iter()
-            .filter_map(|(p, q)| Some((index(p)? as u32, index(q)? as u32)))
-            .collect();
-        let points: Vec<Coord<f64>> = corners
-            .iter()
-            .map(|&(j, x)| Coord {
-                x,
-                y: self.lo.y + f64::from(j) * cell,
-            })
-            .collect();
-        positive_region(&points, edges)
+        let at = |&(j, x): &Corner| Coord {
+            x,
+            y: self.lo.y + f64::from(j) * cell,
+        };
+        MultiPolygon::new(
+            traced(&ends)
+                .iter()
+                .map(|(outer, holes)| {
+                    Polygon::new(
+                        outer.iter().map(at).collect(),
+                        holes.iter().map(|h| h.iter().map(at).collect()).collect(),
+                    )
+                })
+                .collect(),
+        )
     }
+}
+
+/// A corner of the rasterised outline: (line between rows, x).
+type Corner = (u32, f64);
+
+/// The rings of a rectilinear outline, as (outer ring, its holes): `ends` are the outline's
+/// edges between corners, the region on their left, as many edges into every corner as out of
+/// it, none crossing another (the rows' spans are disjoint). Such an outline needs no general
+/// union: its rings are traced directly, turning as sharply left as possible where two parts of
+/// the region touch at a corner, so that each ring is simple with the region on its left; then
+/// counter-clockwise rings are outer ones and clockwise ones holes, each put in the smallest
+/// outer ring around it.
+fn traced(ends: &[(Corner, Corner)]) -> Vec<(Vec<Corner>, Vec<Vec<Corner>>)> {
+    let order = |p: &Corner, q: &Corner| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1));
+    let mut corners: Vec<Corner> = ends.iter().flat_map(|&(p, q)| [p, q]).collect();
+    corners.sort_unstable_by(order);
+    corners.dedup_by(|p, q| order(p, q).is_eq());
+    let index = |p: &Corner| corners.binary_search_by(|c| order(c, p)).ok();
+    let edges: Vec<(usize, usize)> = ends
+        .iter()
+        .filter_map(|(p, q)| Some((index(p)?, index(q)?)))
+        .filter(|(a, b)| a != b)
+        .collect();
+    // Each corner's outgoing edges, in the order of `ends` (deterministic).
+    let (edges, start) = grouped(&edges, corners.len(), |e| e.0);
+    // East, north, west, south: 0 to 3, counter-clockwise.
+    let heading = |&(a, b): &(usize, usize)| -> u8 {
+        match (corners.get(a), corners.get(b)) {
+            (Some(p), Some(q)) if q.0 > p.0 => 1,
+            (Some(p), Some(q)) if q.0 < p.0 => 3,
+            (Some(p), Some(q)) if q.1 < p.1 => 2,
+            _ => 0,
+        }
+    };
+    let mut used = vec![false; edges.len()];
+    let mut outer: Vec<(Vec<Corner>, f64)> = Vec::new();
+    let mut holes: Vec<Vec<Corner>> = Vec::new();
+    for first in 0..edges.len() {
+        if used.get(first).copied().unwrap_or(true) {
+            continue;
+        }
+        let mut ring: Vec<Corner> = Vec::new();
+        let mut e = first;
+        // Every step takes an unused edge, so the walk ends.
+        while let Some(&(from, to)) = edges.get(e) {
+            if let Some(u) = used.get_mut(e) {
+                *u = true;
+            }
+            ring.extend(corners.get(from).copied());
+            let came = heading(&(from, to));
+            let (a, b) = (
+                start.get(to).copied().unwrap_or(0),
+                start.get(to + 1).copied().unwrap_or(0),
+            );
+            // Left, straight on, right, back: in that order of preference.
+            let next = (a..b)
+                .filter(|&k| k == first || !used.get(k).copied().unwrap_or(true))
+                .min_by_key(|&k| {
+                    let turn = edges.get(k).map_or(2, |o| (heading(o) + 4 - came) % 4);
+                    ((5 - turn) % 4, k)
+                });
+            match next {
+                Some(k) if k != first => e = k,
+                _ => break,
+            }
+        }
+        let twice_area = shoelace(&ring);
+        if twice_area > 0.0 {
+            outer.push((ring, twice_area));
+        } else if twice_area < 0.0 {
+            holes.push(ring);
+        }
+    }
+    let mut out: Vec<(Vec<Corner>, Vec<Vec<Corner>>)> =
+        outer.iter().map(|(r, _)| (r.clone(), Vec::new())).collect();
+    for hole in holes {
+        // Seen from the middle of one of its vertical edges (in no other ring), the rings around
+        // a hole are those whose vertical edges it crosses an odd number of times going right.
+        let Some((row, x)) = vertical_edges(&hole).next() else {
+            continue;
+        };
+        let around = outer
+            .iter()
+            .enumerate()
+            .filter(|(_, (r, _))| {
+                vertical_edges(r)
+                    .filter(|&(j, xe)| j == row && xe > x)
+                    .count()
+                    % 2
+                    == 1
+            })
+            .min_by(|a, b| a.1.1.total_cmp(&b.1.1).then(a.0.cmp(&b.0)));
+        if let Some((k, _)) = around
+            && let Some(o) = out.get_mut(k)
+        {
+            o.1.push(hole);
+        }
+    }
+    out
+}
+
+/// Twice the signed area of a ring of corners (lines as y).
+fn shoelace(ring: &[Corner]) -> f64 {
+    let next = ring.iter().cycle().skip(1);
+    ring.iter()
+        .zip(next)
+        .map(|(p, q)| p.1 * f64::from(q.0) - q.1 * f64::from(p.0))
+        .sum()
+}
+
+/// A ring's vertical edges, as (the row they run along, x).
+fn vertical_edges(ring: &[Corner]) -> impl Iterator<Item = (u32, f64)> + '_ {
+    let next = ring.iter().cycle().skip(1);
+    ring.iter()
+        .zip(next)
+        .filter(|(p, q)| p.0 != q.0)
+        .map(|(p, q)| (p.0.min(q.0), p.1))
 }
 
 /// Along a line between two rows of merged spans (row, from x, to x): the stretches covered from
@@ -445,6 +584,35 @@ fn one_sided(
         }
     }
     out
+}
+
+/// `items` grouped by `key` (below `n`; others are dropped), each group in the items' order,
+/// and where each group starts (`n + 1` offsets): a counting sort, linear where sorting the
+/// whole by comparison took much of a view's time.
+fn grouped<T: Copy>(items: &[T], n: usize, key: impl Fn(&T) -> usize) -> (Vec<T>, Vec<usize>) {
+    let mut start = vec![0usize; n + 1];
+    for item in items {
+        if let Some(s) = start.get_mut(key(item).saturating_add(1)) {
+            *s += 1;
+        }
+    }
+    for k in 0..n {
+        start[k + 1] += start[k];
+    }
+    let mut next = start.clone();
+    let mut out = items.to_vec();
+    for item in items {
+        let k = key(item);
+        let Some(slot) = next.get_mut(k).filter(|_| k < n) else {
+            continue;
+        };
+        if let Some(o) = out.get_mut(*slot) {
+            *o = *item;
+        }
+        *slot += 1;
+    }
+    out.truncate(start.last().copied().unwrap_or(0));
+    (out, start)
 }
 
 /// The region where closed `edges` between `points` (as many edges into each point as out
