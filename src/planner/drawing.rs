@@ -189,19 +189,24 @@ impl View {
         if !(size.is_finite() && size > 0.0) {
             return None;
         }
-        // One index per distinct projected point, in sorted order (deterministic, no hashing).
-        // Equal points may come in either order: they get the same index.
-        let mut order: Vec<(Coord<f64>, usize)> = projected
+        // One index per distinct projected point, in sorted order (deterministic, no hashing),
+        // sorted by keys that order as f64::total_cmp does: integers are cheaper to compare.
+        let mut order: Vec<(i64, i64, usize)> = projected
             .iter()
             .enumerate()
-            .filter_map(|(i, c)| Some(((*c)?, i)))
+            .filter_map(|(i, c)| c.map(|c| (ordered(c.x), ordered(c.y), i)))
             .collect();
-        order.sort_unstable_by(|(p, _), (q, _)| p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y)));
+        order.sort_unstable();
         let mut id = vec![u32::MAX; projected.len()];
         let mut distinct: Vec<Coord<f64>> = Vec::new();
-        for &(c, i) in &order {
-            if distinct.last() != Some(&c) {
+        let mut last = None;
+        for &(kx, ky, i) in &order {
+            let Some(c) = projected.get(i).copied().flatten() else {
+                continue;
+            };
+            if last != Some((kx, ky)) {
                 distinct.push(c);
+                last = Some((kx, ky));
             }
             if let Some(slot) = id.get_mut(i) {
                 *slot = (distinct.len() - 1) as u32;
@@ -267,29 +272,36 @@ impl View {
     /// projection (silhouette edges, the mesh's borders, folds), a few per cent of the edges of a
     /// fine mesh.
     fn outline_edges(&self) -> Vec<(u32, u32)> {
-        // Each edge once, from its lower index, with +1 per triangle running it upwards and -1
-        // per triangle running it downwards.
-        let mut edges: Vec<(u32, u32, i32)> = Vec::with_capacity(3 * self.triangles.len());
+        // Each edge once, from its lower index p, keyed by its upper index q and whether the
+        // triangle runs it upwards (+1) or downwards (-1): (p, q << 1 | up).
+        let mut edges: Vec<(u32, u64)> = Vec::with_capacity(3 * self.triangles.len());
         for t in &self.triangles {
             for (p, q) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                edges.push(if p < q { (p, q, 1) } else { (q, p, -1) });
+                edges.push(if p < q {
+                    (p, u64::from(q) << 1 | 1)
+                } else {
+                    (q, u64::from(p) << 1)
+                });
             }
         }
-        // Grouped by lower index first (linear), then each vertex's few edges sorted: the same
-        // order as sorting them all, at a fraction of the cost.
-        let (mut edges, start) = grouped(&edges, self.points.len(), |e| e.0 as usize);
+        // Grouped by lower index (linear), then each vertex's few keys sorted: the order of
+        // sorting them all, at a fraction of the cost.
+        let (edges, start) = grouped(&edges, self.points.len(), |e| e.0 as usize);
+        let mut keys: Vec<u64> = edges.iter().map(|e| e.1).collect();
         let mut directed: Vec<(u32, u32)> = Vec::new();
-        for w in start.windows(2) {
+        for (p, w) in start.windows(2).enumerate() {
             let &[a, b] = w else { continue };
-            let Some(of_vertex) = edges.get_mut(a..b) else {
+            let Some(of_vertex) = keys.get_mut(a..b) else {
                 continue;
             };
             of_vertex.sort_unstable();
-            for group in of_vertex.chunk_by(|a, b| a.1 == b.1) {
-                let Some(&(p, q, _)) = group.first() else {
+            for group in of_vertex.chunk_by(|a, b| a >> 1 == b >> 1) {
+                let Some(&key) = group.first() else {
                     continue;
                 };
-                let net: i32 = group.iter().map(|e| e.2).sum();
+                let (p, q) = (p as u32, (key >> 1) as u32);
+                let up = group.iter().filter(|&&k| k & 1 == 1).count();
+                let net = 2 * up as i64 - group.len() as i64;
                 let edge = if net > 0 { (p, q) } else { (q, p) };
                 directed.extend(std::iter::repeat_n(edge, net.unsigned_abs() as usize));
             }
@@ -313,7 +325,7 @@ impl View {
         // A point of the union in a row is either on the row's centre line (as seen from above
         // or below) or cut off from it by the outline, which then passes through the row at the
         // same x: the row's part is the union's section at the centre plus the outline's pieces.
-        let mut spans: Vec<(u32, f64, f64)> = Vec::new();
+        let mut pieces: Vec<(u32, f64, f64)> = Vec::new();
         let mut crossings: Vec<(u32, f64, i32)> = Vec::new();
         // y in rows from the lower corner, x as it is.
         let at = |i: u32| {
@@ -344,7 +356,7 @@ impl View {
                 } else {
                     (p.x.min(q.x), p.x.max(q.x))
                 };
-                spans.push((j, x0, x1));
+                pieces.push((j, x0, x1));
                 // Half-open, so that an edge ending on the centre line counts once.
                 if p.y <= yc && yc < q.y {
                     crossings.push((j, x(yc), winding));
@@ -355,7 +367,11 @@ impl View {
         // the tens of thousands of pieces whole took most of the drawing's time.
         let n_rows = rows as usize;
         let (mut crossings, starts) = grouped(&crossings, n_rows, |c| c.0 as usize);
+        // The sections at the rows' centres, row by row, each row's from left to right.
+        let mut sections: Vec<(u32, f64, f64)> = Vec::new();
+        let mut section_start = Vec::with_capacity(n_rows + 1);
         for w in starts.windows(2) {
+            section_start.push(sections.len());
             let &[a, b] = w else { continue };
             let Some(line) = crossings.get_mut(a..b) else {
                 continue;
@@ -368,10 +384,23 @@ impl View {
                 if before <= 0 && winding > 0 {
                     entered = x;
                 } else if before > 0 && winding <= 0 {
-                    spans.push((j, entered, x));
+                    sections.push((j, entered, x));
                 }
             }
         }
+        section_start.push(sections.len());
+        // Most pieces are folds inside a section, which they leave as it is: only the others
+        // need sorting with the sections.
+        let section_of = |j: u32, x0: f64| {
+            let from = section_start.get(j as usize).copied().unwrap_or(0);
+            let to = section_start.get(j as usize + 1).copied().unwrap_or(0);
+            let row = sections.get(from..to).unwrap_or(&[]);
+            let k = row.partition_point(|s| s.1 <= x0);
+            k.checked_sub(1).and_then(|k| row.get(k))
+        };
+        pieces.retain(|&(j, x0, x1)| section_of(j, x0).is_none_or(|s| s.2 < x1));
+        let mut spans = pieces;
+        spans.extend_from_slice(&sections);
         // Spans of a row that touch (up to rounding) are one; one of no width (an edge seen
         // end-on) covers nothing.
         let (mut spans, starts) = grouped(&spans, n_rows, |s| s.0 as usize);
@@ -408,10 +437,11 @@ impl View {
             let to = row_start.get(j as usize + 1).copied().unwrap_or(0);
             merged.get(from..to).unwrap_or(&[])
         };
-        let mut xs = Vec::new();
+        let (mut xs, mut stretches) = (Vec::new(), Vec::new());
         for line in 0..=rows {
             let below = line.checked_sub(1).map(of_row).unwrap_or(&[]);
-            for (x0, x1, rightwards) in one_sided(below, of_row(line), &mut xs) {
+            one_sided(below, of_row(line), &mut xs, &mut stretches);
+            for &(x0, x1, rightwards) in &stretches {
                 ends.push(if rightwards {
                     ((line, x0), (line, x1))
                 } else {
@@ -448,16 +478,18 @@ type Corner = (u32, f64);
 /// counter-clockwise rings are outer ones and clockwise ones holes, each put in the smallest
 /// outer ring around it.
 fn traced(ends: &[(Corner, Corner)]) -> Vec<(Vec<Corner>, Vec<Vec<Corner>>)> {
-    let order = |p: &Corner, q: &Corner| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1));
-    let mut corners: Vec<Corner> = ends.iter().flat_map(|&(p, q)| [p, q]).collect();
-    corners.sort_unstable_by(order);
-    corners.dedup_by(|p, q| order(p, q).is_eq());
-    let index = |p: &Corner| corners.binary_search_by(|c| order(c, p)).ok();
+    // Corners sorted by (line, x) as integers (x by a key that orders as f64::total_cmp).
+    let key = |&(j, x): &Corner| (j, ordered(x));
+    let mut keys: Vec<(u32, i64)> = ends.iter().flat_map(|(p, q)| [key(p), key(q)]).collect();
+    keys.sort_unstable();
+    keys.dedup();
+    let index = |p: &Corner| keys.binary_search(&key(p)).ok();
     let edges: Vec<(usize, usize)> = ends
         .iter()
         .filter_map(|(p, q)| Some((index(p)?, index(q)?)))
         .filter(|(a, b)| a != b)
         .collect();
+    let corners: Vec<Corner> = keys.iter().map(|&(j, k)| (j, unordered(k))).collect();
     // Each corner's outgoing edges, in the order of `ends` (deterministic).
     let (edges, start) = grouped(&edges, corners.len(), |e| e.0);
     // East, north, west, south: 0 to 3, counter-clockwise.
@@ -536,6 +568,18 @@ fn traced(ends: &[(Corner, Corner)]) -> Vec<(Vec<Corner>, Vec<Vec<Corner>>)> {
     out
 }
 
+/// An integer that orders as `x` does under `f64::total_cmp` (as that function computes it):
+/// integers are cheaper to sort.
+fn ordered(x: f64) -> i64 {
+    let bits = x.to_bits() as i64;
+    bits ^ (((bits >> 63) as u64) >> 1) as i64
+}
+
+/// The inverse of [`ordered`].
+fn unordered(k: i64) -> f64 {
+    f64::from_bits((k ^ (((k >> 63) as u64) >> 1) as i64) as u64)
+}
+
 /// Twice the signed area of a ring of corners (lines as y).
 fn shoelace(ring: &[Corner]) -> f64 {
     let next = ring.iter().cycle().skip(1);
@@ -555,12 +599,13 @@ fn vertical_edges(ring: &[Corner]) -> impl Iterator<Item = (u32, f64)> + '_ {
 }
 
 /// Along a line between two rows of merged spans (row, from x, to x): the stretches covered from
-/// one side only, as (from x, to x, covered from above). `xs` is scratch space.
+/// one side only, as (from x, to x, covered from above), into `out`. `xs` is scratch space.
 fn one_sided(
     below: &[(u32, f64, f64)],
     above: &[(u32, f64, f64)],
     xs: &mut Vec<f64>,
-) -> Vec<(f64, f64, bool)> {
+    out: &mut Vec<(f64, f64, bool)>,
+) {
     xs.clear();
     xs.extend(below.iter().chain(above).flat_map(|&(_, a, b)| [a, b]));
     xs.sort_by(f64::total_cmp);
@@ -571,7 +616,7 @@ fn one_sided(
         let k = spans.partition_point(|s| s.2 < b);
         spans.get(k).is_some_and(|s| s.1 <= a)
     };
-    let mut out: Vec<(f64, f64, bool)> = Vec::new();
+    out.clear();
     for w in xs.windows(2) {
         let &[a, b] = w else { continue };
         let (up, down) = (covers(above, a, b), covers(below, a, b));
@@ -583,7 +628,6 @@ fn one_sided(
             _ => out.push((a, b, up)),
         }
     }
-    out
 }
 
 /// `items` grouped by `key` (below `n`; others are dropped), each group in the items' order,
