@@ -425,30 +425,7 @@ impl View {
             merged.extend(this_row.iter().filter(|s| s.2 > s.1));
         }
         row_start.push(merged.len());
-        // The outline of the rows' rectangles, counter-clockwise: up their right sides, down
-        // their left sides, and along each line between rows where one side only is covered.
-        let mut ends: Vec<(Corner, Corner)> = Vec::with_capacity(3 * merged.len());
-        for &(j, x0, x1) in &merged {
-            ends.push(((j, x1), (j + 1, x1)));
-            ends.push(((j + 1, x0), (j, x0)));
-        }
-        let of_row = |j: u32| {
-            let from = row_start.get(j as usize).copied().unwrap_or(0);
-            let to = row_start.get(j as usize + 1).copied().unwrap_or(0);
-            merged.get(from..to).unwrap_or(&[])
-        };
-        let (mut xs, mut stretches) = (Vec::new(), Vec::new());
-        for line in 0..=rows {
-            let below = line.checked_sub(1).map(of_row).unwrap_or(&[]);
-            one_sided(below, of_row(line), &mut xs, &mut stretches);
-            for &(x0, x1, rightwards) in &stretches {
-                ends.push(if rightwards {
-                    ((line, x0), (line, x1))
-                } else {
-                    ((line, x1), (line, x0))
-                });
-            }
-        }
+        let ends = row_outline(&merged, &row_start, rows);
         let at = |&(j, x): &Corner| Coord {
             x,
             y: self.lo.y + f64::from(j) * cell,
@@ -465,6 +442,40 @@ impl View {
                 .collect(),
         )
     }
+}
+
+/// The outline of rows of spans (row, from x, to x; each row's disjoint and from left to right,
+/// rows `j` at `merged[row_start[j]..row_start[j + 1]]`, `rows` of them), the region on its left:
+/// up the spans' right sides, down their left sides, and along each line between rows where one
+/// side only is covered.
+fn row_outline(
+    merged: &[(u32, f64, f64)],
+    row_start: &[usize],
+    rows: u32,
+) -> Vec<(Corner, Corner)> {
+    let mut ends: Vec<(Corner, Corner)> = Vec::with_capacity(3 * merged.len());
+    for &(j, x0, x1) in merged {
+        ends.push(((j, x1), (j + 1, x1)));
+        ends.push(((j + 1, x0), (j, x0)));
+    }
+    let of_row = |j: u32| {
+        let from = row_start.get(j as usize).copied().unwrap_or(0);
+        let to = row_start.get(j as usize + 1).copied().unwrap_or(0);
+        merged.get(from..to).unwrap_or(&[])
+    };
+    let (mut xs, mut stretches) = (Vec::new(), Vec::new());
+    for line in 0..=rows {
+        let below = line.checked_sub(1).map(of_row).unwrap_or(&[]);
+        one_sided(below, of_row(line), &mut xs, &mut stretches);
+        for &(x0, x1, rightwards) in &stretches {
+            ends.push(if rightwards {
+                ((line, x0), (line, x1))
+            } else {
+                ((line, x1), (line, x0))
+            });
+        }
+    }
+    ends
 }
 
 /// A corner of the rasterised outline: (line between rows, x).
@@ -925,6 +936,114 @@ mod tests {
                 proptest::prop_assert!(r >= b - noise && r <= b + band + noise, "{r} vs {b} (band {band})");
             }
         }
+    }
+
+    /// Rows of disjoint spans on a small grid, from each row's breakpoints taken in pairs.
+    fn rows_of(cuts: &[Vec<u8>]) -> (Vec<(u32, f64, f64)>, Vec<usize>) {
+        let (mut merged, mut start) = (Vec::new(), Vec::new());
+        for (j, row) in cuts.iter().enumerate() {
+            start.push(merged.len());
+            let mut xs = row.clone();
+            xs.sort_unstable();
+            xs.dedup();
+            for pair in xs.chunks_exact(2) {
+                merged.push((j as u32, f64::from(pair[0]), f64::from(pair[1])));
+            }
+        }
+        start.push(merged.len());
+        (merged, start)
+    }
+
+    /// The traced rings of rows of spans, lines as y.
+    fn traced_rows(cuts: &[Vec<u8>]) -> (MultiPolygon<f64>, Vec<(Corner, Corner)>) {
+        let (merged, start) = rows_of(cuts);
+        let ends = row_outline(&merged, &start, cuts.len() as u32);
+        let at = |&(j, x): &Corner| Coord { x, y: f64::from(j) };
+        let polygons = traced(&ends)
+            .iter()
+            .map(|(outer, holes)| {
+                Polygon::new(
+                    outer.iter().map(at).collect(),
+                    holes.iter().map(|h| h.iter().map(at).collect()).collect(),
+                )
+            })
+            .collect();
+        (MultiPolygon::new(polygons), ends)
+    }
+
+    proptest::proptest! {
+        /// Rows of spans touching, nesting and pinching at corners: the traced rings are the
+        /// general union of the same outline, every outer ring counter-clockwise around its
+        /// holes.
+        #[test]
+        fn traced_rows_are_the_union_of_their_outline(
+            cuts in proptest::collection::vec(proptest::collection::vec(0u8..9, 0..7), 1..8),
+        ) {
+            let (traced, ends) = traced_rows(&cuts);
+            let order = |p: &Corner, q: &Corner| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1));
+            let mut corners: Vec<Corner> = ends.iter().flat_map(|&(p, q)| [p, q]).collect();
+            corners.sort_by(order);
+            corners.dedup_by(|p, q| order(p, q).is_eq());
+            let index = |p: &Corner| corners.binary_search_by(|c| order(c, p)).unwrap() as u32;
+            let points: Vec<Coord<f64>> =
+                corners.iter().map(|&(j, x)| Coord { x, y: f64::from(j) }).collect();
+            let general =
+                positive_region(&points, ends.iter().map(|(p, q)| (index(p), index(q))).collect());
+            let (a, b) = (traced.unsigned_area(), general.unsigned_area());
+            proptest::prop_assert!((a - b).abs() < 1e-9, "{a} vs {b}: {traced:?}");
+            let (mut merged, _) = rows_of(&cuts);
+            let covered: f64 = merged.drain(..).map(|s| s.2 - s.1).sum();
+            proptest::prop_assert!((a - covered).abs() < 1e-9, "{a} vs {covered}");
+            use geo::Contains;
+            for p in &traced.0 {
+                proptest::prop_assert_eq!(
+                    p.exterior().winding_order(),
+                    Some(WindingOrder::CounterClockwise)
+                );
+                let outer = Polygon::new(p.exterior().clone(), Vec::new());
+                for h in p.interiors() {
+                    proptest::prop_assert_eq!(h.winding_order(), Some(WindingOrder::Clockwise));
+                    proptest::prop_assert!(outer.contains(&Polygon::new(h.clone(), Vec::new())));
+                }
+            }
+        }
+
+        /// The integer keys sort as f64::total_cmp does and give the float back.
+        #[test]
+        fn ordered_keys_sort_as_total_cmp(a in proptest::num::f64::ANY, b in proptest::num::f64::ANY) {
+            proptest::prop_assert_eq!(ordered(a).cmp(&ordered(b)), a.total_cmp(&b));
+            proptest::prop_assert_eq!(unordered(ordered(a)).to_bits(), a.to_bits());
+        }
+    }
+
+    #[test]
+    fn rows_touching_at_a_corner_are_two_rings() {
+        let (m, _) = traced_rows(&[vec![0, 1], vec![1, 2]]);
+        assert_eq!(m.0.len(), 2, "{m:?}");
+        for p in &m.0 {
+            assert_eq!(p.exterior().0.len(), 5, "a closed square: {p:?}");
+            assert!((p.unsigned_area() - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn an_island_in_a_hole_is_its_own_polygon() {
+        // A 5 x 5 square with a 3 x 3 hole holding a 1 x 1 island.
+        let side = vec![0, 1, 4, 5];
+        let (m, _) = traced_rows(&[
+            vec![0, 5],
+            side.clone(),
+            vec![0, 1, 2, 3, 4, 5],
+            side,
+            vec![0, 5],
+        ]);
+        assert_eq!(m.0.len(), 2, "{m:?}");
+        let mut areas: Vec<(f64, usize)> =
+            m.0.iter()
+                .map(|p| (p.unsigned_area(), p.interiors().len()))
+                .collect();
+        areas.sort_by(|a, b| a.0.total_cmp(&b.0));
+        assert_eq!(areas, vec![(1.0, 0), (16.0, 1)], "{m:?}");
     }
 
     #[test]
