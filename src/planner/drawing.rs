@@ -7,7 +7,7 @@
 //! 16k-triangle mesh gives a few hundred points per view, not its triangles.
 
 use geo::winding_order::{Winding, WindingOrder};
-use geo::{Area, Coord, LineString, MultiPolygon, Polygon, Simplify};
+use geo::{Area, Coord, Distance, Euclidean, Line, LineString, MultiPolygon, Polygon};
 use nalgebra::Point3;
 
 use crate::geometry::{GripPose, ObjectModel, ParallelJaw};
@@ -45,10 +45,15 @@ pub fn of(model: &ObjectModel, placement: &Placement, obstacles: &[ObstacleSpec]
     // A closed, consistently wound mesh is covered, in any view, by its faces turned towards the
     // viewer alone: half the triangles, and half the work of the union.
     let closed = report.watertight && report.winding_consistent;
+    // The views are independent (each the same whichever thread draws it): two cores draw a
+    // 16k-triangle mesh's three in about two thirds of the time.
+    let view = |u, v| outline(&world, triangles, u, v, closed);
+    let (top, (front, side)) =
+        rayon::join(|| view(0, 1), || rayon::join(|| view(0, 2), || view(1, 2)));
     Drawing {
-        top: outline(&world, triangles, 0, 1, closed),
-        front: outline(&world, triangles, 0, 2, closed),
-        side: outline(&world, triangles, 1, 2, closed),
+        top,
+        front,
+        side,
         bounds: [lo, hi],
         support: placement.support,
         obstacles: obstacles
@@ -128,7 +133,7 @@ fn outline(
     };
     let union = view.union();
     let view_area = view.size * view.size;
-    let simple = union.simplify(SIMPLIFY * view.size);
+    let simple = simplified(&union, SIMPLIFY * view.size);
     let mut rings = Vec::new();
     for poly in simple.0.iter() {
         if poly.unsigned_area() < MIN_RING_AREA * view_area {
@@ -325,8 +330,8 @@ impl View {
         // A point of the union in a row is either on the row's centre line (as seen from above
         // or below) or cut off from it by the outline, which then passes through the row at the
         // same x: the row's part is the union's section at the centre plus the outline's pieces.
-        let mut pieces: Vec<(u32, f64, f64)> = Vec::new();
-        let mut crossings: Vec<(u32, f64, i32)> = Vec::new();
+        let mut pieces: Vec<(u32, f64, f64)> = Vec::with_capacity(2 * edges.len());
+        let mut crossings: Vec<(u32, f64, i32)> = Vec::with_capacity(edges.len());
         // y in rows from the lower corner, x as it is.
         let at = |i: u32| {
             self.points.get(i as usize).map(|c| Coord {
@@ -739,6 +744,97 @@ fn cycles(mut edges: Vec<(u32, u32)>, n: usize) -> Vec<Vec<u32>> {
     out
 }
 
+/// `m` simplified as geo's `Simplify` does it (Ramer-Douglas-Peucker on every ring, the same
+/// points kept, a ring never cut below four coordinates), without its allocation per step and
+/// its square roots (squared distances instead): on a rasterised outline of thousands of points
+/// geo's took a third of the drawing. A loop over a stack, not recursion: no ring can overflow
+/// the stack.
+fn simplified(m: &MultiPolygon<f64>, epsilon: f64) -> MultiPolygon<f64> {
+    let ring = |r: &LineString<f64>| LineString::new(rdp(&r.0, epsilon));
+    MultiPolygon::new(
+        m.0.iter()
+            .map(|p| Polygon::new(ring(p.exterior()), p.interiors().iter().map(ring).collect()))
+            .collect(),
+    )
+}
+
+/// The points Ramer-Douglas-Peucker keeps of a closed ring's `coords` at `epsilon`.
+fn rdp(coords: &[Coord<f64>], epsilon: f64) -> Vec<Coord<f64>> {
+    // Fewest coordinates a ring keeps (three points and the closing one), as in geo.
+    const MIN_COORDS: usize = 4;
+    if epsilon <= 0.0 || coords.len() <= 2 {
+        return coords.to_vec();
+    }
+    let limit = epsilon * epsilon;
+    let mut keep = vec![false; coords.len()];
+    let mut left = coords.len();
+    // Ranges (first, last) in the order geo's recursion visits them: the left part first.
+    let mut stack = vec![(0usize, coords.len() - 1)];
+    while let Some((a, b)) = stack.pop() {
+        for k in [a, b] {
+            if let Some(slot) = keep.get_mut(k) {
+                *slot = true;
+            }
+        }
+        let (Some(&start), Some(&end)) = (coords.get(a), coords.get(b)) else {
+            continue;
+        };
+        let Some(inner) = coords.get(a + 1..b).filter(|inner| !inner.is_empty()) else {
+            continue;
+        };
+        // The last of the farthest points, as geo picks it.
+        let (mut far, mut far_d) = (0, 0.0);
+        for (k, &p) in inner.iter().enumerate() {
+            let d = segment_distance_squared(p, start, end);
+            if d >= far_d {
+                (far, far_d) = (a + 1 + k, d);
+            }
+        }
+        if far_d > limit {
+            stack.push((far, b));
+            stack.push((a, far));
+        } else if left - inner.len() < MIN_COORDS {
+            // Culling would leave too few: the range stays as it is.
+            for slot in keep.get_mut(a..=b).into_iter().flatten() {
+                *slot = true;
+            }
+        } else {
+            left -= inner.len();
+        }
+    }
+    coords
+        .iter()
+        .zip(&keep)
+        .filter(|(_, k)| **k)
+        .map(|(c, _)| *c)
+        .collect()
+}
+
+/// The squared distance from `p` to the segment from `start` to `end`.
+fn segment_distance_squared(p: Coord<f64>, start: Coord<f64>, end: Coord<f64>) -> f64 {
+    let (dx, dy) = (end.x - start.x, end.y - start.y);
+    let (px, py) = (p.x - start.x, p.y - start.y);
+    let length = dx * dx + dy * dy;
+    if start == end {
+        return px * px + py * py;
+    }
+    if !(length.is_finite() && length >= f64::MIN_POSITIVE) {
+        // Too long or too short to square: geo's scaled computation.
+        let d = Euclidean.distance(p, &Line::new(start, end));
+        return d * d;
+    }
+    let r = (px * dx + py * dy) / length;
+    if r <= 0.0 {
+        px * px + py * py
+    } else if r >= 1.0 {
+        let (qx, qy) = (p.x - end.x, p.y - end.y);
+        qx * qx + qy * qy
+    } else {
+        let cross = py * dx - px * dy;
+        cross * cross / length
+    }
+}
+
 fn ring(ls: &LineString<f64>, hole: bool) -> Ring {
     let mut points: Vec<[f64; 2]> = ls.0.iter().map(|c| [c.x, c.y]).collect();
     // A closed ring repeats its first point; the drawing closes it itself.
@@ -1013,6 +1109,22 @@ mod tests {
         fn ordered_keys_sort_as_total_cmp(a in proptest::num::f64::ANY, b in proptest::num::f64::ANY) {
             proptest::prop_assert_eq!(ordered(a).cmp(&ordered(b)), a.total_cmp(&b));
             proptest::prop_assert_eq!(unordered(ordered(a)).to_bits(), a.to_bits());
+        }
+    }
+
+    proptest::proptest! {
+        /// Our Ramer-Douglas-Peucker keeps the points geo's keeps.
+        #[test]
+        fn simplified_is_geos_simplify(
+            exterior in proptest::collection::vec((-1.0f64..1.0, -1.0f64..1.0), 3..80),
+            hole in proptest::collection::vec((-1.0f64..1.0, -1.0f64..1.0), 0..20),
+            epsilon in 0.001f64..0.8,
+        ) {
+            use geo::Simplify;
+            let ring = |c: &[(f64, f64)]| LineString::new(c.iter().map(|&(x, y)| Coord { x, y }).collect());
+            let interiors = if hole.len() >= 3 { vec![ring(&hole)] } else { Vec::new() };
+            let m = MultiPolygon::new(vec![Polygon::new(ring(&exterior), interiors)]);
+            proptest::prop_assert_eq!(simplified(&m, epsilon), m.simplify(epsilon));
         }
     }
 
