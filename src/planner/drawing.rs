@@ -45,15 +45,10 @@ pub fn of(model: &ObjectModel, placement: &Placement, obstacles: &[ObstacleSpec]
     // A closed, consistently wound mesh is covered, in any view, by its faces turned towards the
     // viewer alone: half the triangles, and half the work of the union.
     let closed = report.watertight && report.winding_consistent;
-    // The views are independent (each the same whichever thread draws it): two cores draw a
-    // 16k-triangle mesh's three in about two thirds of the time.
-    let view = |u, v| outline(&world, triangles, u, v, closed);
-    let (top, (front, side)) =
-        rayon::join(|| view(0, 1), || rayon::join(|| view(0, 2), || view(1, 2)));
     Drawing {
-        top,
-        front,
-        side,
+        top: outline(&world, triangles, 0, 1, closed),
+        front: outline(&world, triangles, 0, 2, closed),
+        side: outline(&world, triangles, 1, 2, closed),
         bounds: [lo, hi],
         support: placement.support,
         obstacles: obstacles
