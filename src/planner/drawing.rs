@@ -191,11 +191,13 @@ impl View {
         }
         // One index per distinct projected point, in sorted order (deterministic, no hashing),
         // sorted by keys that order as f64::total_cmp does: integers are cheaper to compare.
-        let mut order: Vec<(i64, i64, usize)> = projected
-            .iter()
-            .enumerate()
-            .filter_map(|(i, c)| c.map(|c| (ordered(c.x), ordered(c.y), i)))
-            .collect();
+        let mut order: Vec<(i64, i64, usize)> = Vec::with_capacity(projected.len());
+        order.extend(
+            projected
+                .iter()
+                .enumerate()
+                .filter_map(|(i, c)| c.map(|c| (ordered(c.x), ordered(c.y), i))),
+        );
         order.sort_unstable();
         let mut id = vec![u32::MAX; projected.len()];
         let mut distinct: Vec<Coord<f64>> = Vec::new();
@@ -217,23 +219,21 @@ impl View {
             Some((k, *distinct.get(k as usize)?))
         };
         let min_area = MIN_TRIANGLE_AREA * size * size;
-        let kept = triangles
-            .iter()
-            .filter_map(|t| {
-                let ((ia, a), (ib, b), (ic, c)) = (at(t[0])?, at(t[1])?, at(t[2])?);
-                let cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-                // Seen edge-on (or NaN): adds nothing.
-                let seen = cross.abs() * 0.5 > min_area;
-                if !seen || (front_only && cross < 0.0) {
-                    return None;
-                }
-                Some(if cross > 0.0 {
-                    [ia, ib, ic]
-                } else {
-                    [ia, ic, ib]
-                })
+        let mut kept = Vec::with_capacity(triangles.len());
+        kept.extend(triangles.iter().filter_map(|t| {
+            let ((ia, a), (ib, b), (ic, c)) = (at(t[0])?, at(t[1])?, at(t[2])?);
+            let cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+            // Seen edge-on (or NaN): adds nothing.
+            let seen = cross.abs() * 0.5 > min_area;
+            if !seen || (front_only && cross < 0.0) {
+                return None;
+            }
+            Some(if cross > 0.0 {
+                [ia, ib, ic]
+            } else {
+                [ia, ic, ib]
             })
-            .collect();
+        }));
         Some(View {
             points: distinct,
             triangles: kept,
@@ -325,8 +325,6 @@ impl View {
         // A point of the union in a row is either on the row's centre line (as seen from above
         // or below) or cut off from it by the outline, which then passes through the row at the
         // same x: the row's part is the union's section at the centre plus the outline's pieces.
-        let mut pieces: Vec<(u32, f64, f64)> = Vec::with_capacity(2 * edges.len());
-        let mut crossings: Vec<(u32, f64, i32)> = Vec::with_capacity(edges.len());
         // y in rows from the lower corner, x as it is.
         let at = |i: u32| {
             self.points.get(i as usize).map(|c| Coord {
@@ -335,6 +333,15 @@ impl View {
             })
         };
         let row = |y: f64| (y.max(0.0) as u32).min(rows - 1);
+        // One piece per row an edge passes through, at most one crossing: sized up front, as
+        // growing these tens of thousands copied them over and over.
+        let rows_crossed: usize = edges
+            .iter()
+            .filter_map(|&(from, to)| Some((at(from)?, at(to)?)))
+            .map(|(p, q)| (row(p.y.max(q.y)) - row(p.y.min(q.y))) as usize + 1)
+            .sum();
+        let mut pieces: Vec<(u32, f64, f64)> = Vec::with_capacity(rows_crossed);
+        let mut crossings: Vec<(u32, f64, i32)> = Vec::with_capacity(rows_crossed);
         for &(from, to) in edges {
             let (Some(p), Some(q)) = (at(from), at(to)) else {
                 continue;
@@ -366,25 +373,34 @@ impl View {
         // Rows are grouped by a counting sort and only each row's few entries compared: sorting
         // the tens of thousands of pieces whole took most of the drawing's time.
         let n_rows = rows as usize;
-        let (mut crossings, starts) = grouped(&crossings, n_rows, |c| c.0 as usize);
+        let (crossings, starts) = grouped(&crossings, n_rows, |c| c.0 as usize);
         // The sections at the rows' centres, row by row, each row's from left to right.
         let mut sections: Vec<(u32, f64, f64)> = Vec::new();
         let mut section_start = Vec::with_capacity(n_rows + 1);
-        for w in starts.windows(2) {
+        // Each row's crossings sorted as integers, x (as f64::total_cmp orders it) then winding,
+        // -1 first.
+        let mut keys: Vec<i128> = Vec::new();
+        for (j, w) in starts.windows(2).enumerate() {
             section_start.push(sections.len());
             let &[a, b] = w else { continue };
-            let Some(line) = crossings.get_mut(a..b) else {
+            let Some(line) = crossings.get(a..b) else {
                 continue;
             };
-            line.sort_unstable_by(|a, b| a.1.total_cmp(&b.1).then(a.2.cmp(&b.2)));
+            keys.clear();
+            keys.extend(
+                line.iter()
+                    .map(|c| i128::from(ordered(c.1)) * 2 + i128::from(c.2 > 0)),
+            );
+            keys.sort_unstable();
             let (mut winding, mut entered) = (0, 0.0);
-            for &(j, x, w) in line.iter() {
+            for &key in &keys {
+                let x = unordered((key >> 1) as i64);
                 let before = winding;
-                winding += w;
+                winding += if key & 1 == 1 { 1 } else { -1 };
                 if before <= 0 && winding > 0 {
                     entered = x;
                 } else if before > 0 && winding <= 0 {
-                    sections.push((j, entered, x));
+                    sections.push((j as u32, entered, x));
                 }
             }
         }
