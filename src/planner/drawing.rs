@@ -7,7 +7,7 @@
 //! 16k-triangle mesh gives a few hundred points per view, not its triangles.
 
 use geo::winding_order::{Winding, WindingOrder};
-use geo::{Area, Coord, LineString, MultiPolygon, Polygon, Simplify};
+use geo::{Area, Coord, Distance, Euclidean, Line, LineString, MultiPolygon, Polygon};
 use nalgebra::Point3;
 
 use crate::geometry::{GripPose, ObjectModel, ParallelJaw};
@@ -128,7 +128,7 @@ fn outline(
     };
     let union = view.union();
     let view_area = view.size * view.size;
-    let simple = union.simplify(SIMPLIFY * view.size);
+    let simple = simplified(&union, SIMPLIFY * view.size);
     let mut rings = Vec::new();
     for poly in simple.0.iter() {
         if poly.unsigned_area() < MIN_RING_AREA * view_area {
@@ -189,21 +189,26 @@ impl View {
         if !(size.is_finite() && size > 0.0) {
             return None;
         }
-        // One index per distinct projected point, in sorted order (deterministic, no hashing).
-        let mut order: Vec<usize> = (0..projected.len())
-            .filter(|&i| projected.get(i).is_some_and(|c| c.is_some()))
-            .collect();
-        let key = |i: usize| projected.get(i).copied().flatten().unwrap_or_default();
-        order.sort_by(|&a, &b| {
-            let (p, q) = (key(a), key(b));
-            p.x.total_cmp(&q.x).then(p.y.total_cmp(&q.y))
-        });
+        // One index per distinct projected point, in sorted order (deterministic, no hashing),
+        // sorted by keys that order as f64::total_cmp does: integers are cheaper to compare.
+        let mut order: Vec<(i64, i64, usize)> = Vec::with_capacity(projected.len());
+        order.extend(
+            projected
+                .iter()
+                .enumerate()
+                .filter_map(|(i, c)| c.map(|c| (ordered(c.x), ordered(c.y), i))),
+        );
+        order.sort_unstable();
         let mut id = vec![u32::MAX; projected.len()];
         let mut distinct: Vec<Coord<f64>> = Vec::new();
-        for &i in &order {
-            let c = key(i);
-            if distinct.last() != Some(&c) {
+        let mut last = None;
+        for &(kx, ky, i) in &order {
+            let Some(c) = projected.get(i).copied().flatten() else {
+                continue;
+            };
+            if last != Some((kx, ky)) {
                 distinct.push(c);
+                last = Some((kx, ky));
             }
             if let Some(slot) = id.get_mut(i) {
                 *slot = (distinct.len() - 1) as u32;
@@ -214,23 +219,21 @@ impl View {
             Some((k, *distinct.get(k as usize)?))
         };
         let min_area = MIN_TRIANGLE_AREA * size * size;
-        let kept = triangles
-            .iter()
-            .filter_map(|t| {
-                let ((ia, a), (ib, b), (ic, c)) = (at(t[0])?, at(t[1])?, at(t[2])?);
-                let cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
-                // Seen edge-on (or NaN): adds nothing.
-                let seen = cross.abs() * 0.5 > min_area;
-                if !seen || (front_only && cross < 0.0) {
-                    return None;
-                }
-                Some(if cross > 0.0 {
-                    [ia, ib, ic]
-                } else {
-                    [ia, ic, ib]
-                })
+        let mut kept = Vec::with_capacity(triangles.len());
+        kept.extend(triangles.iter().filter_map(|t| {
+            let ((ia, a), (ib, b), (ic, c)) = (at(t[0])?, at(t[1])?, at(t[2])?);
+            let cross = (b.x - a.x) * (c.y - a.y) - (b.y - a.y) * (c.x - a.x);
+            // Seen edge-on (or NaN): adds nothing.
+            let seen = cross.abs() * 0.5 > min_area;
+            if !seen || (front_only && cross < 0.0) {
+                return None;
+            }
+            Some(if cross > 0.0 {
+                [ia, ib, ic]
+            } else {
+                [ia, ic, ib]
             })
-            .collect();
+        }));
         Some(View {
             points: distinct,
             triangles: kept,
@@ -269,23 +272,39 @@ impl View {
     /// projection (silhouette edges, the mesh's borders, folds), a few per cent of the edges of a
     /// fine mesh.
     fn outline_edges(&self) -> Vec<(u32, u32)> {
-        // Each edge once, from its lower index, with +1 per triangle running it upwards and -1
-        // per triangle running it downwards.
-        let mut edges: Vec<(u32, u32, i32)> = Vec::with_capacity(3 * self.triangles.len());
+        // Each edge once, from its lower index p, keyed by its upper index q and whether the
+        // triangle runs it upwards (+1) or downwards (-1): (p, q << 1 | up).
+        let mut edges: Vec<(u32, u64)> = Vec::with_capacity(3 * self.triangles.len());
         for t in &self.triangles {
             for (p, q) in [(t[0], t[1]), (t[1], t[2]), (t[2], t[0])] {
-                edges.push(if p < q { (p, q, 1) } else { (q, p, -1) });
+                edges.push(if p < q {
+                    (p, u64::from(q) << 1 | 1)
+                } else {
+                    (q, u64::from(p) << 1)
+                });
             }
         }
-        edges.sort_unstable();
+        // Grouped by lower index (linear), then each vertex's few keys sorted: the order of
+        // sorting them all, at a fraction of the cost.
+        let (edges, start) = grouped(&edges, self.points.len(), |e| e.0 as usize);
+        let mut keys: Vec<u64> = edges.iter().map(|e| e.1).collect();
         let mut directed: Vec<(u32, u32)> = Vec::new();
-        for group in edges.chunk_by(|a, b| (a.0, a.1) == (b.0, b.1)) {
-            let Some(&(p, q, _)) = group.first() else {
+        for (p, w) in start.windows(2).enumerate() {
+            let &[a, b] = w else { continue };
+            let Some(of_vertex) = keys.get_mut(a..b) else {
                 continue;
             };
-            let net: i32 = group.iter().map(|e| e.2).sum();
-            let edge = if net > 0 { (p, q) } else { (q, p) };
-            directed.extend(std::iter::repeat_n(edge, net.unsigned_abs() as usize));
+            of_vertex.sort_unstable();
+            for group in of_vertex.chunk_by(|a, b| a >> 1 == b >> 1) {
+                let Some(&key) = group.first() else {
+                    continue;
+                };
+                let (p, q) = (p as u32, (key >> 1) as u32);
+                let up = group.iter().filter(|&&k| k & 1 == 1).count();
+                let net = 2 * up as i64 - group.len() as i64;
+                let edge = if net > 0 { (p, q) } else { (q, p) };
+                directed.extend(std::iter::repeat_n(edge, net.unsigned_abs() as usize));
+            }
         }
         directed
     }
@@ -306,8 +325,6 @@ impl View {
         // A point of the union in a row is either on the row's centre line (as seen from above
         // or below) or cut off from it by the outline, which then passes through the row at the
         // same x: the row's part is the union's section at the centre plus the outline's pieces.
-        let mut spans: Vec<(u32, f64, f64)> = Vec::new();
-        let mut crossings: Vec<(u32, f64, i32)> = Vec::new();
         // y in rows from the lower corner, x as it is.
         let at = |i: u32| {
             self.points.get(i as usize).map(|c| Coord {
@@ -316,6 +333,15 @@ impl View {
             })
         };
         let row = |y: f64| (y.max(0.0) as u32).min(rows - 1);
+        // One piece per row an edge passes through, at most one crossing: sized up front, as
+        // growing these tens of thousands copied them over and over.
+        let rows_crossed: usize = edges
+            .iter()
+            .filter_map(|&(from, to)| Some((at(from)?, at(to)?)))
+            .map(|(p, q)| (row(p.y.max(q.y)) - row(p.y.min(q.y))) as usize + 1)
+            .sum();
+        let mut pieces: Vec<(u32, f64, f64)> = Vec::with_capacity(rows_crossed);
+        let mut crossings: Vec<(u32, f64, i32)> = Vec::with_capacity(rows_crossed);
         for &(from, to) in edges {
             let (Some(p), Some(q)) = (at(from), at(to)) else {
                 continue;
@@ -337,91 +363,276 @@ impl View {
                 } else {
                     (p.x.min(q.x), p.x.max(q.x))
                 };
-                spans.push((j, x0, x1));
+                pieces.push((j, x0, x1));
                 // Half-open, so that an edge ending on the centre line counts once.
                 if p.y <= yc && yc < q.y {
                     crossings.push((j, x(yc), winding));
                 }
             }
         }
-        crossings.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)).then(a.2.cmp(&b.2)));
-        for line in crossings.chunk_by(|a, b| a.0 == b.0) {
+        // Rows are grouped by a counting sort and only each row's few entries compared: sorting
+        // the tens of thousands of pieces whole took most of the drawing's time.
+        let n_rows = rows as usize;
+        let (crossings, starts) = grouped(&crossings, n_rows, |c| c.0 as usize);
+        // The sections at the rows' centres, row by row, each row's from left to right.
+        let mut sections: Vec<(u32, f64, f64)> = Vec::new();
+        let mut section_start = Vec::with_capacity(n_rows + 1);
+        // Each row's crossings sorted as integers, x (as f64::total_cmp orders it) then winding,
+        // -1 first.
+        let mut keys: Vec<i128> = Vec::new();
+        for (j, w) in starts.windows(2).enumerate() {
+            section_start.push(sections.len());
+            let &[a, b] = w else { continue };
+            let Some(line) = crossings.get(a..b) else {
+                continue;
+            };
+            keys.clear();
+            keys.extend(
+                line.iter()
+                    .map(|c| i128::from(ordered(c.1)) * 2 + i128::from(c.2 > 0)),
+            );
+            keys.sort_unstable();
             let (mut winding, mut entered) = (0, 0.0);
-            for &(j, x, w) in line {
+            for &key in &keys {
+                let x = unordered((key >> 1) as i64);
                 let before = winding;
-                winding += w;
+                winding += if key & 1 == 1 { 1 } else { -1 };
                 if before <= 0 && winding > 0 {
                     entered = x;
                 } else if before > 0 && winding <= 0 {
-                    spans.push((j, entered, x));
+                    sections.push((j as u32, entered, x));
                 }
             }
         }
-        // Spans of a row that touch (up to rounding) are one.
-        spans.sort_by(|a, b| a.0.cmp(&b.0).then(a.1.total_cmp(&b.1)));
-        let gap = 1e-9 * self.size;
-        let mut merged: Vec<(u32, f64, f64)> = Vec::with_capacity(spans.len());
-        for &(j, x0, x1) in &spans {
-            match merged.last_mut() {
-                Some(last) if last.0 == j && x0 <= last.2 + gap => last.2 = last.2.max(x1),
-                _ => merged.push((j, x0, x1)),
-            }
-        }
-        // The outline of the rows' rectangles, counter-clockwise: up their right sides, down
-        // their left sides, and along each line between rows where one side only is covered.
-        let mut ends: Vec<((u32, f64), (u32, f64))> = Vec::with_capacity(3 * merged.len());
-        for &(j, x0, x1) in &merged {
-            ends.push(((j, x1), (j + 1, x1)));
-            ends.push(((j + 1, x0), (j, x0)));
-        }
-        let of_row = |j: u32| {
-            let from = merged.partition_point(|s| s.0 < j);
-            let to = merged.partition_point(|s| s.0 <= j);
-            merged.get(from..to).unwrap_or(&[])
+        section_start.push(sections.len());
+        // Most pieces are folds inside a section, which they leave as it is: only the others
+        // need sorting with the sections.
+        let section_of = |j: u32, x0: f64| {
+            let from = section_start.get(j as usize).copied().unwrap_or(0);
+            let to = section_start.get(j as usize + 1).copied().unwrap_or(0);
+            let row = sections.get(from..to).unwrap_or(&[]);
+            let k = row.partition_point(|s| s.1 <= x0);
+            k.checked_sub(1).and_then(|k| row.get(k))
         };
-        let mut lines: Vec<u32> = merged.iter().flat_map(|s| [s.0, s.0 + 1]).collect();
-        lines.dedup();
-        lines.sort_unstable();
-        lines.dedup();
-        let mut xs = Vec::new();
-        for line in lines {
-            let below = line.checked_sub(1).map(of_row).unwrap_or(&[]);
-            for (x0, x1, rightwards) in one_sided(below, of_row(line), &mut xs) {
-                ends.push(if rightwards {
-                    ((line, x0), (line, x1))
-                } else {
-                    ((line, x1), (line, x0))
-                });
+        pieces.retain(|&(j, x0, x1)| section_of(j, x0).is_none_or(|s| s.2 < x1));
+        let mut spans = pieces;
+        spans.extend_from_slice(&sections);
+        // Spans of a row that touch (up to rounding) are one; one of no width (an edge seen
+        // end-on) covers nothing.
+        let (mut spans, starts) = grouped(&spans, n_rows, |s| s.0 as usize);
+        let gap = 1e-9 * self.size;
+        let mut merged: Vec<(u32, f64, f64)> = Vec::with_capacity(n_rows);
+        let mut row_start = Vec::with_capacity(n_rows + 1);
+        let mut this_row: Vec<(u32, f64, f64)> = Vec::new();
+        for w in starts.windows(2) {
+            row_start.push(merged.len());
+            let &[a, b] = w else { continue };
+            let Some(row) = spans.get_mut(a..b) else {
+                continue;
+            };
+            row.sort_unstable_by(|a, b| a.1.total_cmp(&b.1));
+            this_row.clear();
+            for &(j, x0, x1) in row.iter() {
+                match this_row.last_mut() {
+                    Some(last) if x0 <= last.2 + gap => last.2 = last.2.max(x1),
+                    _ => this_row.push((j, x0, x1)),
+                }
             }
+            merged.extend(this_row.iter().filter(|s| s.2 > s.1));
         }
-        // One index per distinct corner.
-        let order = |p: &(u32, f64), q: &(u32, f64)| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1));
-        let mut corners: Vec<(u32, f64)> = ends.iter().flat_map(|&(p, q)| [p, q]).collect();
-        corners.sort_by(order);
-        corners.dedup_by(|p, q| order(p, q).is_eq());
-        let index = |p: &(u32, f64)| corners.binary_search_by(|c| order(c, p)).ok();
-        let edges: Vec<(u32, u32)> = ends
-            .iter()
-            .filter_map(|(p, q)| Some((index(p)? as u32, index(q)? as u32)))
-            .collect();
-        let points: Vec<Coord<f64>> = corners
-            .iter()
-            .map(|&(j, x)| Coord {
-                x,
-                y: self.lo.y + f64::from(j) * cell,
-            })
-            .collect();
-        positive_region(&points, edges)
+        row_start.push(merged.len());
+        let ends = row_outline(&merged, &row_start, rows);
+        let at = |&(j, x): &Corner| Coord {
+            x,
+            y: self.lo.y + f64::from(j) * cell,
+        };
+        MultiPolygon::new(
+            traced(&ends)
+                .iter()
+                .map(|(outer, holes)| {
+                    Polygon::new(
+                        outer.iter().map(at).collect(),
+                        holes.iter().map(|h| h.iter().map(at).collect()).collect(),
+                    )
+                })
+                .collect(),
+        )
     }
 }
 
+/// The outline of rows of spans (row, from x, to x; each row's disjoint and from left to right,
+/// rows `j` at `merged[row_start[j]..row_start[j + 1]]`, `rows` of them), the region on its left:
+/// up the spans' right sides, down their left sides, and along each line between rows where one
+/// side only is covered.
+fn row_outline(
+    merged: &[(u32, f64, f64)],
+    row_start: &[usize],
+    rows: u32,
+) -> Vec<(Corner, Corner)> {
+    let mut ends: Vec<(Corner, Corner)> = Vec::with_capacity(3 * merged.len());
+    for &(j, x0, x1) in merged {
+        ends.push(((j, x1), (j + 1, x1)));
+        ends.push(((j + 1, x0), (j, x0)));
+    }
+    let of_row = |j: u32| {
+        let from = row_start.get(j as usize).copied().unwrap_or(0);
+        let to = row_start.get(j as usize + 1).copied().unwrap_or(0);
+        merged.get(from..to).unwrap_or(&[])
+    };
+    let (mut xs, mut stretches) = (Vec::new(), Vec::new());
+    for line in 0..=rows {
+        let below = line.checked_sub(1).map(of_row).unwrap_or(&[]);
+        one_sided(below, of_row(line), &mut xs, &mut stretches);
+        for &(x0, x1, rightwards) in &stretches {
+            ends.push(if rightwards {
+                ((line, x0), (line, x1))
+            } else {
+                ((line, x1), (line, x0))
+            });
+        }
+    }
+    ends
+}
+
+/// A corner of the rasterised outline: (line between rows, x).
+type Corner = (u32, f64);
+
+/// The rings of a rectilinear outline, as (outer ring, its holes): `ends` are the outline's
+/// edges between corners, the region on their left, as many edges into every corner as out of
+/// it, none crossing another (the rows' spans are disjoint). Such an outline needs no general
+/// union: its rings are traced directly, turning as sharply left as possible where two parts of
+/// the region touch at a corner, so that each ring is simple with the region on its left; then
+/// counter-clockwise rings are outer ones and clockwise ones holes, each put in the smallest
+/// outer ring around it.
+fn traced(ends: &[(Corner, Corner)]) -> Vec<(Vec<Corner>, Vec<Vec<Corner>>)> {
+    // Corners sorted by (line, x) as integers (x by a key that orders as f64::total_cmp).
+    let key = |&(j, x): &Corner| (j, ordered(x));
+    let mut keys: Vec<(u32, i64)> = ends.iter().flat_map(|(p, q)| [key(p), key(q)]).collect();
+    keys.sort_unstable();
+    keys.dedup();
+    let index = |p: &Corner| keys.binary_search(&key(p)).ok();
+    let edges: Vec<(usize, usize)> = ends
+        .iter()
+        .filter_map(|(p, q)| Some((index(p)?, index(q)?)))
+        .filter(|(a, b)| a != b)
+        .collect();
+    let corners: Vec<Corner> = keys.iter().map(|&(j, k)| (j, unordered(k))).collect();
+    // Each corner's outgoing edges, in the order of `ends` (deterministic).
+    let (edges, start) = grouped(&edges, corners.len(), |e| e.0);
+    // East, north, west, south: 0 to 3, counter-clockwise.
+    let heading = |&(a, b): &(usize, usize)| -> u8 {
+        match (corners.get(a), corners.get(b)) {
+            (Some(p), Some(q)) if q.0 > p.0 => 1,
+            (Some(p), Some(q)) if q.0 < p.0 => 3,
+            (Some(p), Some(q)) if q.1 < p.1 => 2,
+            _ => 0,
+        }
+    };
+    let mut used = vec![false; edges.len()];
+    let mut outer: Vec<(Vec<Corner>, f64)> = Vec::new();
+    let mut holes: Vec<Vec<Corner>> = Vec::new();
+    for first in 0..edges.len() {
+        if used.get(first).copied().unwrap_or(true) {
+            continue;
+        }
+        let mut ring: Vec<Corner> = Vec::new();
+        let mut e = first;
+        // Every step takes an unused edge, so the walk ends.
+        while let Some(&(from, to)) = edges.get(e) {
+            if let Some(u) = used.get_mut(e) {
+                *u = true;
+            }
+            ring.extend(corners.get(from).copied());
+            let came = heading(&(from, to));
+            let (a, b) = (
+                start.get(to).copied().unwrap_or(0),
+                start.get(to + 1).copied().unwrap_or(0),
+            );
+            // Left, straight on, right, back: in that order of preference.
+            let next = (a..b)
+                .filter(|&k| k == first || !used.get(k).copied().unwrap_or(true))
+                .min_by_key(|&k| {
+                    let turn = edges.get(k).map_or(2, |o| (heading(o) + 4 - came) % 4);
+                    ((5 - turn) % 4, k)
+                });
+            match next {
+                Some(k) if k != first => e = k,
+                _ => break,
+            }
+        }
+        let twice_area = shoelace(&ring);
+        if twice_area > 0.0 {
+            outer.push((ring, twice_area));
+        } else if twice_area < 0.0 {
+            holes.push(ring);
+        }
+    }
+    let mut out: Vec<(Vec<Corner>, Vec<Vec<Corner>>)> =
+        outer.iter().map(|(r, _)| (r.clone(), Vec::new())).collect();
+    for hole in holes {
+        // Seen from the middle of one of its vertical edges (in no other ring), the rings around
+        // a hole are those whose vertical edges it crosses an odd number of times going right.
+        let Some((row, x)) = vertical_edges(&hole).next() else {
+            continue;
+        };
+        let around = outer
+            .iter()
+            .enumerate()
+            .filter(|(_, (r, _))| {
+                vertical_edges(r)
+                    .filter(|&(j, xe)| j == row && xe > x)
+                    .count()
+                    % 2
+                    == 1
+            })
+            .min_by(|a, b| a.1.1.total_cmp(&b.1.1).then(a.0.cmp(&b.0)));
+        if let Some((k, _)) = around
+            && let Some(o) = out.get_mut(k)
+        {
+            o.1.push(hole);
+        }
+    }
+    out
+}
+
+/// An integer that orders as `x` does under `f64::total_cmp` (as that function computes it):
+/// integers are cheaper to sort.
+fn ordered(x: f64) -> i64 {
+    let bits = x.to_bits() as i64;
+    bits ^ (((bits >> 63) as u64) >> 1) as i64
+}
+
+/// The inverse of [`ordered`].
+fn unordered(k: i64) -> f64 {
+    f64::from_bits((k ^ (((k >> 63) as u64) >> 1) as i64) as u64)
+}
+
+/// Twice the signed area of a ring of corners (lines as y).
+fn shoelace(ring: &[Corner]) -> f64 {
+    let next = ring.iter().cycle().skip(1);
+    ring.iter()
+        .zip(next)
+        .map(|(p, q)| p.1 * f64::from(q.0) - q.1 * f64::from(p.0))
+        .sum()
+}
+
+/// A ring's vertical edges, as (the row they run along, x).
+fn vertical_edges(ring: &[Corner]) -> impl Iterator<Item = (u32, f64)> + '_ {
+    let next = ring.iter().cycle().skip(1);
+    ring.iter()
+        .zip(next)
+        .filter(|(p, q)| p.0 != q.0)
+        .map(|(p, q)| (p.0.min(q.0), p.1))
+}
+
 /// Along a line between two rows of merged spans (row, from x, to x): the stretches covered from
-/// one side only, as (from x, to x, covered from above). `xs` is scratch space.
+/// one side only, as (from x, to x, covered from above), into `out`. `xs` is scratch space.
 fn one_sided(
     below: &[(u32, f64, f64)],
     above: &[(u32, f64, f64)],
     xs: &mut Vec<f64>,
-) -> Vec<(f64, f64, bool)> {
+    out: &mut Vec<(f64, f64, bool)>,
+) {
     xs.clear();
     xs.extend(below.iter().chain(above).flat_map(|&(_, a, b)| [a, b]));
     xs.sort_by(f64::total_cmp);
@@ -432,7 +643,7 @@ fn one_sided(
         let k = spans.partition_point(|s| s.2 < b);
         spans.get(k).is_some_and(|s| s.1 <= a)
     };
-    let mut out: Vec<(f64, f64, bool)> = Vec::new();
+    out.clear();
     for w in xs.windows(2) {
         let &[a, b] = w else { continue };
         let (up, down) = (covers(above, a, b), covers(below, a, b));
@@ -444,7 +655,35 @@ fn one_sided(
             _ => out.push((a, b, up)),
         }
     }
-    out
+}
+
+/// `items` grouped by `key` (below `n`; others are dropped), each group in the items' order,
+/// and where each group starts (`n + 1` offsets): a counting sort, linear where sorting the
+/// whole by comparison took much of a view's time.
+fn grouped<T: Copy>(items: &[T], n: usize, key: impl Fn(&T) -> usize) -> (Vec<T>, Vec<usize>) {
+    let mut start = vec![0usize; n + 1];
+    for item in items {
+        if let Some(s) = start.get_mut(key(item).saturating_add(1)) {
+            *s += 1;
+        }
+    }
+    for k in 0..n {
+        start[k + 1] += start[k];
+    }
+    let mut next = start.clone();
+    let mut out = items.to_vec();
+    for item in items {
+        let k = key(item);
+        let Some(slot) = next.get_mut(k).filter(|_| k < n) else {
+            continue;
+        };
+        if let Some(o) = out.get_mut(*slot) {
+            *o = *item;
+        }
+        *slot += 1;
+    }
+    out.truncate(start.last().copied().unwrap_or(0));
+    (out, start)
 }
 
 /// The region where closed `edges` between `points` (as many edges into each point as out
@@ -514,6 +753,97 @@ fn cycles(mut edges: Vec<(u32, u32)>, n: usize) -> Vec<Vec<u32>> {
         }
     }
     out
+}
+
+/// `m` simplified as geo's `Simplify` does it (Ramer-Douglas-Peucker on every ring, the same
+/// points kept, a ring never cut below four coordinates), without its allocation per step and
+/// its square roots (squared distances instead): on a rasterised outline of thousands of points
+/// geo's took a third of the drawing. A loop over a stack, not recursion: no ring can overflow
+/// the stack.
+fn simplified(m: &MultiPolygon<f64>, epsilon: f64) -> MultiPolygon<f64> {
+    let ring = |r: &LineString<f64>| LineString::new(rdp(&r.0, epsilon));
+    MultiPolygon::new(
+        m.0.iter()
+            .map(|p| Polygon::new(ring(p.exterior()), p.interiors().iter().map(ring).collect()))
+            .collect(),
+    )
+}
+
+/// The points Ramer-Douglas-Peucker keeps of a closed ring's `coords` at `epsilon`.
+fn rdp(coords: &[Coord<f64>], epsilon: f64) -> Vec<Coord<f64>> {
+    // Fewest coordinates a ring keeps (three points and the closing one), as in geo.
+    const MIN_COORDS: usize = 4;
+    if epsilon <= 0.0 || coords.len() <= 2 {
+        return coords.to_vec();
+    }
+    let limit = epsilon * epsilon;
+    let mut keep = vec![false; coords.len()];
+    let mut left = coords.len();
+    // Ranges (first, last) in the order geo's recursion visits them: the left part first.
+    let mut stack = vec![(0usize, coords.len() - 1)];
+    while let Some((a, b)) = stack.pop() {
+        for k in [a, b] {
+            if let Some(slot) = keep.get_mut(k) {
+                *slot = true;
+            }
+        }
+        let (Some(&start), Some(&end)) = (coords.get(a), coords.get(b)) else {
+            continue;
+        };
+        let Some(inner) = coords.get(a + 1..b).filter(|inner| !inner.is_empty()) else {
+            continue;
+        };
+        // The last of the farthest points, as geo picks it.
+        let (mut far, mut far_d) = (0, 0.0);
+        for (k, &p) in inner.iter().enumerate() {
+            let d = segment_distance_squared(p, start, end);
+            if d >= far_d {
+                (far, far_d) = (a + 1 + k, d);
+            }
+        }
+        if far_d > limit {
+            stack.push((far, b));
+            stack.push((a, far));
+        } else if left - inner.len() < MIN_COORDS {
+            // Culling would leave too few: the range stays as it is.
+            for slot in keep.get_mut(a..=b).into_iter().flatten() {
+                *slot = true;
+            }
+        } else {
+            left -= inner.len();
+        }
+    }
+    coords
+        .iter()
+        .zip(&keep)
+        .filter(|(_, k)| **k)
+        .map(|(c, _)| *c)
+        .collect()
+}
+
+/// The squared distance from `p` to the segment from `start` to `end`.
+fn segment_distance_squared(p: Coord<f64>, start: Coord<f64>, end: Coord<f64>) -> f64 {
+    let (dx, dy) = (end.x - start.x, end.y - start.y);
+    let (px, py) = (p.x - start.x, p.y - start.y);
+    let length = dx * dx + dy * dy;
+    if start == end {
+        return px * px + py * py;
+    }
+    if !(length.is_finite() && length >= f64::MIN_POSITIVE) {
+        // Too long or too short to square: geo's scaled computation.
+        let d = Euclidean.distance(p, &Line::new(start, end));
+        return d * d;
+    }
+    let r = (px * dx + py * dy) / length;
+    if r <= 0.0 {
+        px * px + py * py
+    } else if r >= 1.0 {
+        let (qx, qy) = (p.x - end.x, p.y - end.y);
+        qx * qx + qy * qy
+    } else {
+        let cross = py * dx - px * dy;
+        cross * cross / length
+    }
 }
 
 fn ring(ls: &LineString<f64>, hole: bool) -> Ring {
@@ -713,6 +1043,130 @@ mod tests {
                 proptest::prop_assert!(r >= b - noise && r <= b + band + noise, "{r} vs {b} (band {band})");
             }
         }
+    }
+
+    /// Rows of disjoint spans on a small grid, from each row's breakpoints taken in pairs.
+    fn rows_of(cuts: &[Vec<u8>]) -> (Vec<(u32, f64, f64)>, Vec<usize>) {
+        let (mut merged, mut start) = (Vec::new(), Vec::new());
+        for (j, row) in cuts.iter().enumerate() {
+            start.push(merged.len());
+            let mut xs = row.clone();
+            xs.sort_unstable();
+            xs.dedup();
+            for pair in xs.chunks_exact(2) {
+                merged.push((j as u32, f64::from(pair[0]), f64::from(pair[1])));
+            }
+        }
+        start.push(merged.len());
+        (merged, start)
+    }
+
+    /// The traced rings of rows of spans, lines as y.
+    fn traced_rows(cuts: &[Vec<u8>]) -> (MultiPolygon<f64>, Vec<(Corner, Corner)>) {
+        let (merged, start) = rows_of(cuts);
+        let ends = row_outline(&merged, &start, cuts.len() as u32);
+        let at = |&(j, x): &Corner| Coord { x, y: f64::from(j) };
+        let polygons = traced(&ends)
+            .iter()
+            .map(|(outer, holes)| {
+                Polygon::new(
+                    outer.iter().map(at).collect(),
+                    holes.iter().map(|h| h.iter().map(at).collect()).collect(),
+                )
+            })
+            .collect();
+        (MultiPolygon::new(polygons), ends)
+    }
+
+    proptest::proptest! {
+        /// Rows of spans touching, nesting and pinching at corners: the traced rings are the
+        /// general union of the same outline, every outer ring counter-clockwise around its
+        /// holes.
+        #[test]
+        fn traced_rows_are_the_union_of_their_outline(
+            cuts in proptest::collection::vec(proptest::collection::vec(0u8..9, 0..7), 1..8),
+        ) {
+            let (traced, ends) = traced_rows(&cuts);
+            let order = |p: &Corner, q: &Corner| p.0.cmp(&q.0).then(p.1.total_cmp(&q.1));
+            let mut corners: Vec<Corner> = ends.iter().flat_map(|&(p, q)| [p, q]).collect();
+            corners.sort_by(order);
+            corners.dedup_by(|p, q| order(p, q).is_eq());
+            let index = |p: &Corner| corners.binary_search_by(|c| order(c, p)).unwrap() as u32;
+            let points: Vec<Coord<f64>> =
+                corners.iter().map(|&(j, x)| Coord { x, y: f64::from(j) }).collect();
+            let general =
+                positive_region(&points, ends.iter().map(|(p, q)| (index(p), index(q))).collect());
+            let (a, b) = (traced.unsigned_area(), general.unsigned_area());
+            proptest::prop_assert!((a - b).abs() < 1e-9, "{a} vs {b}: {traced:?}");
+            let (mut merged, _) = rows_of(&cuts);
+            let covered: f64 = merged.drain(..).map(|s| s.2 - s.1).sum();
+            proptest::prop_assert!((a - covered).abs() < 1e-9, "{a} vs {covered}");
+            use geo::Contains;
+            for p in &traced.0 {
+                proptest::prop_assert_eq!(
+                    p.exterior().winding_order(),
+                    Some(WindingOrder::CounterClockwise)
+                );
+                let outer = Polygon::new(p.exterior().clone(), Vec::new());
+                for h in p.interiors() {
+                    proptest::prop_assert_eq!(h.winding_order(), Some(WindingOrder::Clockwise));
+                    proptest::prop_assert!(outer.contains(&Polygon::new(h.clone(), Vec::new())));
+                }
+            }
+        }
+
+        /// The integer keys sort as f64::total_cmp does and give the float back.
+        #[test]
+        fn ordered_keys_sort_as_total_cmp(a in proptest::num::f64::ANY, b in proptest::num::f64::ANY) {
+            proptest::prop_assert_eq!(ordered(a).cmp(&ordered(b)), a.total_cmp(&b));
+            proptest::prop_assert_eq!(unordered(ordered(a)).to_bits(), a.to_bits());
+        }
+    }
+
+    proptest::proptest! {
+        /// Our Ramer-Douglas-Peucker keeps the points geo's keeps.
+        #[test]
+        fn simplified_is_geos_simplify(
+            exterior in proptest::collection::vec((-1.0f64..1.0, -1.0f64..1.0), 3..80),
+            hole in proptest::collection::vec((-1.0f64..1.0, -1.0f64..1.0), 0..20),
+            epsilon in 0.001f64..0.8,
+        ) {
+            use geo::Simplify;
+            let ring = |c: &[(f64, f64)]| LineString::new(c.iter().map(|&(x, y)| Coord { x, y }).collect());
+            let interiors = if hole.len() >= 3 { vec![ring(&hole)] } else { Vec::new() };
+            let m = MultiPolygon::new(vec![Polygon::new(ring(&exterior), interiors)]);
+            proptest::prop_assert_eq!(simplified(&m, epsilon), m.simplify(epsilon));
+        }
+    }
+
+    #[test]
+    fn rows_touching_at_a_corner_are_two_rings() {
+        let (m, _) = traced_rows(&[vec![0, 1], vec![1, 2]]);
+        assert_eq!(m.0.len(), 2, "{m:?}");
+        for p in &m.0 {
+            assert_eq!(p.exterior().0.len(), 5, "a closed square: {p:?}");
+            assert!((p.unsigned_area() - 1.0).abs() < 1e-12);
+        }
+    }
+
+    #[test]
+    fn an_island_in_a_hole_is_its_own_polygon() {
+        // A 5 x 5 square with a 3 x 3 hole holding a 1 x 1 island.
+        let side = vec![0, 1, 4, 5];
+        let (m, _) = traced_rows(&[
+            vec![0, 5],
+            side.clone(),
+            vec![0, 1, 2, 3, 4, 5],
+            side,
+            vec![0, 5],
+        ]);
+        assert_eq!(m.0.len(), 2, "{m:?}");
+        let mut areas: Vec<(f64, usize)> =
+            m.0.iter()
+                .map(|p| (p.unsigned_area(), p.interiors().len()))
+                .collect();
+        areas.sort_by(|a, b| a.0.total_cmp(&b.0));
+        assert_eq!(areas, vec![(1.0, 0), (16.0, 1)], "{m:?}");
     }
 
     #[test]
