@@ -14,51 +14,13 @@ use prehensile::kb::KnowledgeBase;
 use prehensile::planner::{PlanOptions, plan_with};
 use prehensile::problem::{LoadOptions, load_file};
 
-/// A closed can: `segments` around, `rings` bands up the side, fan caps (2 s (rings + 1)
-/// triangles: 256 x 31 gives 16,384).
-fn can_obj(radius: f64, height: f64, segments: usize, rings: usize) -> String {
-    let mut s = String::from("# generated can\n");
-    for r in 0..=rings {
-        let z = height * r as f64 / rings as f64;
-        for k in 0..segments {
-            let a = std::f64::consts::TAU * k as f64 / segments as f64;
-            s.push_str(&format!(
-                "v {} {} {}\n",
-                radius * a.cos(),
-                radius * a.sin(),
-                z
-            ));
-        }
-    }
-    let bottom = (rings + 1) * segments + 1;
-    s.push_str(&format!("v 0 0 0\nv 0 0 {height}\n"));
-    let top = bottom + 1;
-    let idx = |r: usize, k: usize| r * segments + (k % segments) + 1;
-    for r in 0..rings {
-        for k in 0..segments {
-            let (a, b, c, d) = (idx(r, k), idx(r, k + 1), idx(r + 1, k + 1), idx(r + 1, k));
-            s.push_str(&format!("f {a} {b} {c}\nf {a} {c} {d}\n"));
-        }
-    }
-    for k in 0..segments {
-        s.push_str(&format!("f {bottom} {} {}\n", idx(0, k + 1), idx(0, k)));
-        s.push_str(&format!(
-            "f {top} {} {}\n",
-            idx(rings, k),
-            idx(rings, k + 1)
-        ));
-    }
-    s
-}
+#[path = "support/meshes.rs"]
+mod meshes;
+use meshes::{can_obj, problem_text};
 
-fn problem_text(mesh: &Path) -> String {
-    format!(
-        "object part {{\n  mesh \"{}\"\n  scale 1 m\n  mass 400 g\n  material plastic\n}}\n\
-         task carry {{ force: medium  dexterity: 20%  sensitivity: 20%  acceleration: 1 m/s^2 }}\n\
-         hand robotiq_2f85\n\
-         scene table {{ support: plane(z: 0 mm) }}\n",
-        mesh.display()
-    )
+/// The shared carry problem around a mesh file.
+fn mesh_problem(mesh: &Path) -> String {
+    problem_text(&format!("  mesh \"{}\"\n  scale 1 m", mesh.display()))
 }
 
 /// (name, mesh, problem naming it) for the generated can and, when present, the cracker box.
@@ -67,7 +29,7 @@ fn cases(dir: &Path) -> Vec<(&'static str, PathBuf, PathBuf)> {
     let can = dir.join("can.obj");
     std::fs::write(&can, can_obj(0.033, 0.1, 256, 31)).expect("writes the can");
     let can_problem = dir.join("can.grasp");
-    std::fs::write(&can_problem, problem_text(&can)).expect("writes");
+    std::fs::write(&can_problem, mesh_problem(&can)).expect("writes");
     out.push(("generated can 16k", can, can_problem));
     let ycb = [
         PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -79,7 +41,7 @@ fn cases(dir: &Path) -> Vec<(&'static str, PathBuf, PathBuf)> {
     match ycb {
         Some(p) => {
             let f = dir.join("cracker.grasp");
-            std::fs::write(&f, problem_text(&p)).expect("writes");
+            std::fs::write(&f, mesh_problem(&p)).expect("writes");
             out.push(("ycb cracker box 16k", p, f));
         }
         None => {
