@@ -28,15 +28,7 @@ fn checking_against_the_kb_trees_matches_reparsing_its_files() {
     let kb = KnowledgeBase::embedded(&reg).expect("the shipped knowledge base loads");
     let env = CheckEnv::with_builtins(reg.signatures());
     let sources = kb.sources();
-    let context: Vec<ContextFile<'_>> = kb
-        .files()
-        .iter()
-        .map(|f| ContextFile {
-            name: &f.path,
-            text: &f.text,
-            ast: Some(&f.ast),
-        })
-        .collect();
+    let context = kb.context_files();
     let mut with_findings = 0;
     for file in corpus() {
         let paths = [file.clone()];
@@ -74,15 +66,7 @@ fn a_context_tree_is_not_used_for_text_the_reader_refuses() {
     let first = kb.files().first().expect("the kb has files");
     let mut sources = kb.sources();
     sources.push((name.clone(), text.clone()));
-    let mut context: Vec<ContextFile<'_>> = kb
-        .files()
-        .iter()
-        .map(|f| ContextFile {
-            name: &f.path,
-            text: &f.text,
-            ast: Some(&f.ast),
-        })
-        .collect();
+    let mut context: Vec<ContextFile<'_>> = kb.context_files();
     context.push(ContextFile {
         name: &name,
         text: &text,

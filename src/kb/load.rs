@@ -258,6 +258,19 @@ impl KnowledgeBase {
             .collect()
     }
 
+    /// Every file with its parsed tree: the context for checking other files against this
+    /// knowledge base without parsing its files again.
+    pub fn context_files(&self) -> Vec<crate::dsl::workspace::ContextFile<'_>> {
+        self.files
+            .iter()
+            .map(|f| crate::dsl::workspace::ContextFile {
+                name: &f.path,
+                text: &f.text,
+                ast: Some(&f.ast),
+            })
+            .collect()
+    }
+
     /// Warnings found while loading (checker warnings and build warnings), with their files.
     pub fn diagnostics(&self) -> (&[Diagnostic], &SourceMap) {
         (&self.diagnostics, &self.sources)

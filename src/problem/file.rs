@@ -7,7 +7,7 @@ use crate::dsl::check::CheckEnv;
 use crate::dsl::diagnostic::{self, Diagnostic, Label, Severity, code};
 use crate::dsl::parse;
 use crate::dsl::source::{FileId, SourceMap};
-use crate::dsl::workspace::{ContextFile, check_paths_with};
+use crate::dsl::workspace::check_paths_with;
 use crate::engine::Registry;
 use crate::kb::KnowledgeBase;
 
@@ -97,15 +97,7 @@ pub fn load_file(
     let env = CheckEnv::with_builtins(registry.signatures());
     // The knowledge base keeps the trees of its files: checking the problem against them costs
     // no second parse of every rule, fact and taxonomy file.
-    let context: Vec<ContextFile<'_>> = kb
-        .files()
-        .iter()
-        .map(|f| ContextFile {
-            name: &f.path,
-            text: &f.text,
-            ast: Some(&f.ast),
-        })
-        .collect();
+    let context = kb.context_files();
     let report =
         check_paths_with(&[path.to_path_buf()], &context, &env).map_err(|e| LoadFailure {
             diagnostics: Vec::new(),
