@@ -3,7 +3,6 @@
 //! primitives.
 
 use std::hint::black_box;
-use std::path::PathBuf;
 
 use criterion::{Criterion, criterion_group, criterion_main};
 use nalgebra::Point3;
@@ -50,15 +49,9 @@ fn uv_sphere(r: f64, stacks: usize, slices: usize) -> Mesh {
     Mesh::new(v, t).expect("generated sphere is valid")
 }
 
-fn cracker_box() -> Option<PathBuf> {
-    let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    [
-        here.join("../shared/data/meshes/reference/ycb_CrackerBox.obj"),
-        PathBuf::from("/work/shared/data/meshes/reference/ycb_CrackerBox.obj"),
-    ]
-    .into_iter()
-    .find(|p| p.exists())
-}
+#[path = "support/reference.rs"]
+mod reference;
+use reference::cracker_box;
 
 fn pair_params() -> FacePairParams {
     FacePairParams {

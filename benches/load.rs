@@ -16,6 +16,8 @@ use prehensile::problem::{LoadOptions, load_file};
 
 #[path = "support/meshes.rs"]
 mod meshes;
+#[path = "support/reference.rs"]
+mod reference;
 use meshes::{can_obj, problem_text};
 
 /// The shared carry problem around a mesh file.
@@ -31,14 +33,7 @@ fn cases(dir: &Path) -> Vec<(&'static str, PathBuf, PathBuf)> {
     let can_problem = dir.join("can.grasp");
     std::fs::write(&can_problem, mesh_problem(&can)).expect("writes");
     out.push(("generated can 16k", can, can_problem));
-    let ycb = [
-        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../shared/data/meshes/reference/ycb_CrackerBox.obj"),
-        PathBuf::from("/work/shared/data/meshes/reference/ycb_CrackerBox.obj"),
-    ]
-    .into_iter()
-    .find(|p| p.exists());
-    match ycb {
+    match reference::cracker_box() {
         Some(p) => {
             let f = dir.join("cracker.grasp");
             std::fs::write(&f, mesh_problem(&p)).expect("writes");

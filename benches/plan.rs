@@ -17,6 +17,8 @@ use prehensile::problem::{LoadOptions, Problem, load_file};
 
 #[path = "support/meshes.rs"]
 mod meshes;
+#[path = "support/reference.rs"]
+mod reference;
 use meshes::{can_obj, problem_text};
 
 fn load(path: &Path, kb: &KnowledgeBase) -> (Problem, Inference) {
@@ -39,14 +41,7 @@ fn cases(dir: &Path) -> Vec<(&'static str, PathBuf)> {
     )
     .expect("writes");
     out.push(("generated can 16k", can_problem));
-    let ycb = [
-        PathBuf::from(env!("CARGO_MANIFEST_DIR"))
-            .join("../shared/data/meshes/reference/ycb_CrackerBox.obj"),
-        PathBuf::from("/work/shared/data/meshes/reference/ycb_CrackerBox.obj"),
-    ]
-    .into_iter()
-    .find(|p| p.exists());
-    match ycb {
+    match reference::cracker_box() {
         Some(p) => {
             let f = dir.join("cracker.grasp");
             std::fs::write(
