@@ -95,3 +95,42 @@ fn the_same_script_prints_the_same_bytes() {
     let b = run(&["repl", "--kb", "tests/data/repl/kb"], &script);
     assert_eq!(a, b);
 }
+
+/// `why object.schlesinger` and `why task.napier` answer from the shipped rules
+/// (rules/human.rules): the class, the rule that derived it and the facts it matched. Lines are
+/// checked rather than the whole output, which changes whenever a shipped rule does.
+#[test]
+fn why_explains_schlesinger_and_napier_from_the_shipped_rules() {
+    let script = root().join("tests/data/repl/shipped/schlesinger.txt");
+    let (out, code) = run(&["repl", "--kb", "."], &script);
+    assert_eq!(code, Some(0), "{out}");
+    let lines: Vec<&str> = out.lines().map(str::trim).collect();
+    let after = |start: &str, want: &str| {
+        let i = lines
+            .iter()
+            .position(|l| *l == start)
+            .unwrap_or_else(|| panic!("no line `{start}` in:\n{out}"));
+        assert!(
+            lines[i..].iter().take(12).any(|l| l.contains(want)),
+            "`{want}` does not follow `{start}` in:\n{out}"
+        );
+    };
+    // The bottle: a prismatic part, wrapped round its axis; carried without force.
+    after(
+        "object.schlesinger = cylindrical",
+        "rule schlesinger_cylindrical",
+    );
+    after(
+        "object.schlesinger = cylindrical",
+        "object.prismatic = true",
+    );
+    after("task.napier = power", "rule napier_power");
+    // The card replaces the bottle: a sheet, held against the side of the index finger.
+    after("object.schlesinger = lateral", "rule schlesinger_lateral");
+    after("object.schlesinger = lateral", "object.thin = true");
+    after("task.napier = precision", "rule napier_precision");
+    assert!(
+        !out.contains("error"),
+        "the session printed an error:\n{out}"
+    );
+}
