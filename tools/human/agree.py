@@ -240,8 +240,10 @@ def cmd_tree(args):
 
 # ---- the rule base through the binary --------------------------------------------------------
 
-def problem(r):
+def problem(r, mapping=None):
     """A row as a problem file: the human hand, the part as a primitive of its size."""
+    if mapping is not None:
+        return mapped_problem(r, mapping)
     a, b, c = (10 * r[k] for k in ("a_cm", "b_cm", "c_cm"))
     lines = [f'object row "{r["object"]}" {{']
     if r["rigidity"] == "floppy" or a <= 0:
@@ -275,6 +277,38 @@ def problem(r):
     return "\n".join(lines) + "\n"
 
 
+def mapped_problem(r, mapping):
+    """The row's problem as `prehensile evaluate` writes it from a column-mapping file
+    (src/evaluation/mapping.rs: entries in order where their `when` holds, later slots win)."""
+    columns = dict(r)
+    columns["class"], columns["force"] = r["cls"], r["load"]
+
+    def slots(entries):
+        out = {}
+        for e in entries:
+            if all(
+                columns.get(col) in (want if isinstance(want, list) else [want])
+                for col, want in e.get("when", {}).items()
+            ):
+                out.update(e.get("set", {}))
+        return dict(sorted(out.items()))
+
+    def num(x):
+        return f"{x:g}"
+
+    def fill(v):
+        return (v.replace("{a}", f"{num(r['a_cm'])} cm").replace("{b}", f"{num(r['b_cm'])} cm")
+                .replace("{c}", f"{num(r['c_cm'])} cm").replace("{mass}", f"{num(r['mass_g'])} g"))
+
+    text = f'object observed "{r["object"]}" {{\n'
+    for k, v in slots(mapping["object"]).items():
+        text += f"  {k}: {fill(v)}\n"
+    text += "}\n\ntask t {\n"
+    for k, v in slots(mapping["task"]).items():
+        text += f"  {k}: {fill(v)}\n"
+    return text + f"}}\n\nhand {mapping['hand']}\n"
+
+
 def ranking_names(out, taxonomy):
     names = []
     for g in out.get("ranked", []):
@@ -291,6 +325,10 @@ def ranking_names(out, taxonomy):
 
 def cmd_rules(args):
     rows = load(args.table, args.min_observations)
+    mapping = None
+    if args.map != "builtin":
+        with open(args.map) as f:
+            mapping = json.load(f)
     binary = args.bin or os.path.join(ROOT, "target", "release", "prehensile")
     ranking = []
     firings = collections.Counter()
@@ -298,7 +336,7 @@ def cmd_rules(args):
         for i, r in enumerate(rows):
             path = os.path.join(tmp, f"row{i}.grasp")
             with open(path, "w") as f:
-                f.write(problem(r))
+                f.write(problem(r, mapping))
             cmd = [binary, "choose", path, "--format", "json", "--kb", args.kb or ROOT]
             if args.taxonomy != "cutkosky":
                 cmd += ["--taxonomy", args.taxonomy]
@@ -332,6 +370,11 @@ def main():
     rp.add_argument("--kb")
     rp.add_argument("--taxonomy", default="cutkosky", choices=["cutkosky", "feix"])
     rp.add_argument("--rows", action="store_true")
+    rp.add_argument(
+        "--map",
+        default=os.path.join(ROOT, "tests", "data", "human", "yale_calibration.map.json"),
+        help="the column mapping evaluate reads, or `builtin` for this script's own",
+    )
     args = ap.parse_args()
     {"tree": cmd_tree, "rules": cmd_rules}[args.cmd](args)
 
