@@ -213,6 +213,25 @@ def compare_plan_pose(item, plan):
     return {"angle_deg": _r(math.degrees(angle), 4), "offset_mm": _r(offset * 1000, 4)}
 
 
+def compare_plan_com(item, plan):
+    """How far (mm) the plan's centre of mass is from where the problem's pose puts the mesh's:
+    a check, independent of object.pose, that the planner read the pose as written."""
+    com = (plan.get("object") or {}).get("centre_of_mass")
+    if not com:
+        return None
+    return _r(float(np.linalg.norm(np.array(com) - item.world_com())) * 1000, 4)
+
+
+def pose_checks(records):
+    """Objects whose plan disagrees with the problem's pose: object.pose off by more than
+    0.1 deg or 0.1 mm, and the centre of mass off by more than 0.5 mm."""
+    pose = [r["name"] for r in records if r.get("plan_pose_error")
+            and (r["plan_pose_error"]["angle_deg"] > 0.1 or r["plan_pose_error"]["offset_mm"] > 0.1)]
+    com = [r["name"] for r in records if (r.get("plan_com_error_mm") or 0) > 0.5]
+    return {"object_pose_differs": len(pose), "centre_of_mass_differs": len(com),
+            "centre_of_mass_differs_names": com[:20]}
+
+
 def tally(records, key):
     c = {"held": 0, "dropped": 0, "no_grip": 0}
     for r in records:

@@ -119,12 +119,17 @@ def main(argv=None):
         "fits_definition": "the shorter side of the minimum-area rectangle around the settled "
         "object's footprint (its vertices seen from above) is at most the hand's max opening",
         "totals": bench.totals(records),
+        "pose_checks": bench.pose_checks(records),
         "by_set": {s: bench.totals([r for r in records if r["set"] == s]) for s in sets},
         "objects": records,
     }
     path = Path(args.json) if args.json else out / "summary.json"
     path.write_text(json.dumps(summary, indent=1, sort_keys=True) + "\n")
     print_totals(summary)
+    pc = summary["pose_checks"]
+    print(f"pose checks: the plan's object.pose differs from the problem's for "
+          f"{pc['object_pose_differs']} objects; its centre of mass for "
+          f"{pc['centre_of_mass_differs']}")
     for s, t in timing.items():
         print(f"time {s}: {t['objects']} objects, settle {t['settle_s']:.1f} s, plan "
               f"{t['plan_s']:.1f} s, total {t['total_s']:.1f} s "
@@ -178,6 +183,7 @@ def run_set(set_name, indices, args, binary, out, cid):
                                         "problem's own pose rpy")
         else:
             rec["plan_pose_error"] = bench.compare_plan_pose(it, plan)
+            rec["plan_com_error_mm"] = bench.compare_plan_com(it, plan)
             rec["settle_s"] = round(getattr(it, "settle_time", 0.0), 4)
         rec["pose"] = bench.pose_record(it.pose)
         hand = plan.get("hand") or fallback_hand
