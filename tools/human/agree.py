@@ -309,6 +309,42 @@ def mapped_problem(r, mapping):
     return text + f"}}\n\nhand {mapping['hand']}\n"
 
 
+def mycin(cfs):
+    """MYCIN's combination of certainty factors (docs/KNOWLEDGE.md)."""
+    pos = neg = 0.0
+    for cf in cfs:
+        if cf > 0:
+            pos = pos + cf - pos * cf
+        else:
+            neg = neg + cf + neg * cf
+    return (pos + neg) / (1 - min(abs(pos), abs(neg)))
+
+
+def merged_feix_ranking(out):
+    """An estimate of the Feix ranking before the engine ranks in Feix: the Cutkosky grasps'
+    beliefs as Feix 1-16, and each Feix-only grasp's belief from the `suggest feix.X` evidence
+    that fired on it (no ancestor evidence)."""
+    ranked = [
+        (NAME[g["number"]], g["belief"])
+        for g in out.get("ranked", [])
+        if not g.get("excluded") and g.get("eligible", True) and g.get("number") in NAME
+    ]
+    feix = collections.defaultdict(list)
+    for fr in out.get("trace", {}).get("firings", []):
+        for e in fr.get("effects", []):
+            node = e.get("node", "")
+            if e.get("kind") == "suggested" and node.startswith("feix."):
+                feix[node[5:]].append(e["cf"])
+    spelled = {k.replace(" ", "_").replace("-", "_"): k for k in FEIX}
+    spelled.update({"adduction_grip": "adduction", "lateral": "lateral pinch"})
+    for node, cfs in feix.items():
+        name = spelled.get(node)
+        if name and FEIX[name] > 16:
+            ranked.append((name, mycin(cfs)))
+    ranked.sort(key=lambda x: (-x[1], FEIX[x[0]]))
+    return [n for n, _ in ranked]
+
+
 def ranking_names(out, taxonomy):
     names = []
     for g in out.get("ranked", []):
@@ -344,10 +380,14 @@ def cmd_rules(args):
             if run.returncode not in (0, 1) or not run.stdout.strip():
                 sys.exit(f"row {i} ({r['object']}, {r['task_group']}): {run.stderr.strip()}")
             out = json.loads(run.stdout)
-            ranking.append(ranking_names(out, args.taxonomy))
+            if args.merge_feix:
+                ranking.append(merged_feix_ranking(out))
+            else:
+                ranking.append(ranking_names(out, args.taxonomy))
             for fr in out.get("trace", {}).get("firings", []):
                 firings[fr.get("rule")] += 1
-    show(f"rules ({args.taxonomy})", figures(rows, ranking))
+    label = "rules (Feix estimate)" if args.merge_feix else f"rules ({args.taxonomy})"
+    show(label, figures(rows, ranking))
     if args.rows:
         for r, rank in zip(rows, ranking):
             first = rank[0] if rank else "-"
@@ -370,6 +410,11 @@ def main():
     rp.add_argument("--kb")
     rp.add_argument("--taxonomy", default="cutkosky", choices=["cutkosky", "feix"])
     rp.add_argument("--rows", action="store_true")
+    rp.add_argument(
+        "--merge-feix",
+        action="store_true",
+        help="estimate the Feix ranking: Cutkosky beliefs as Feix 1-16 plus the feix.X evidence",
+    )
     rp.add_argument(
         "--map",
         default=os.path.join(ROOT, "tests", "data", "human", "yale_calibration.map.json"),
