@@ -499,6 +499,27 @@ pub fn optimal_distribution(problem: &DistributionProblem) -> Result<Distributio
 
 /// Kumar & Waldron's fast sub-optimal distribution; see the module doc.
 pub fn fast_distribution(problem: &DistributionProblem) -> Result<Distribution, MechanicsError> {
+    kumar_waldron(problem, None)
+}
+
+/// Kumar & Waldron's forces with the squeeze set so that the normal forces sum to
+/// `total_normal` (N): the forces of a grip commanded to squeeze that hard (the squeeze adds no
+/// net wrench, so equilibrium holds at any squeeze). The forces are reported even when the
+/// squeeze is too weak to keep them in their cones (utilisation above 1 says so); `squeeze` is
+/// the factor `s` used. Infeasible when no squeeze reaches that total (the squeeze lines do not
+/// press on the normals).
+pub fn squeezed_distribution(
+    problem: &DistributionProblem,
+    total_normal: f64,
+) -> Result<Distribution, MechanicsError> {
+    super::error::non_negative("total_normal", total_normal)?;
+    kumar_waldron(problem, Some(total_normal))
+}
+
+fn kumar_waldron(
+    problem: &DistributionProblem,
+    total_normal: Option<f64>,
+) -> Result<Distribution, MechanicsError> {
     const METHOD: &str = "kumar_waldron";
     let prepared = prepare(problem)?;
     // Balancing part: world-frame forces (3 unknowns) at frictional contacts, normal force at
@@ -650,11 +671,33 @@ pub fn fast_distribution(problem: &DistributionProblem) -> Result<Distribution, 
     if let Some(&last) = breaks.last() {
         candidates.push(last + 1.0 + last.abs());
     }
-    let Some(s) = candidates.into_iter().find(|&s| feasible(s)) else {
+    let chosen = match total_normal {
+        // The total normal force is linear in s: sum a_i + s sum b_i.
+        Some(total) => {
+            let (a0, b0) = quads
+                .iter()
+                .fold((0.0, 0.0), |(x, y), &(_, _, _, a, bb)| (x + a, y + bb));
+            let frictionless: f64 = prepared
+                .iter()
+                .enumerate()
+                .filter(|(_, p)| p.model == ContactModel::Frictionless)
+                .map(|(i, p)| force_eq(i).0.dot(&p.frame.normal))
+                .sum();
+            let s = (total - a0 - frictionless) / b0;
+            (b0 > 0.0 && s.is_finite() && s >= 0.0).then_some(s)
+        }
+        None => candidates.into_iter().find(|&s| feasible(s)),
+    };
+    let Some(s) = chosen else {
+        let message = if total_normal.is_some() {
+            "no squeeze of the joining-line pattern reaches that total normal force"
+        } else {
+            "no squeeze of the joining-line pattern puts every force in its cone"
+        };
         return Ok(Distribution::unsolved(
             METHOD,
             DistributionStatus::Infeasible,
-            "no squeeze of the joining-line pattern puts every force in its cone".into(),
+            message.into(),
         ));
     };
     // Back to local unknowns (f_n, f_t1, f_t2, tau) for the report.
@@ -673,6 +716,7 @@ pub fn fast_distribution(problem: &DistributionProblem) -> Result<Distribution, 
     }
     let d = report(METHOD, &prepared, problem, &x, Some(s));
     if let Some(m) = problem.max_normal
+        && total_normal.is_none()
         && d.max_normal > m * (1.0 + 1e-9)
     {
         let mut out = Distribution::unsolved(

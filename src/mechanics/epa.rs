@@ -305,6 +305,96 @@ pub fn expand<const D: usize, S: Support<D>>(
     }
 }
 
+/// The whole boundary of a convex body as simplices: [`hull`]'s answer.
+#[derive(Clone, Debug, PartialEq)]
+pub enum HullOutcome<const D: usize> {
+    /// Every facet of the inner polytope is a supporting hyperplane of the body to within the
+    /// tolerance, so the polytope is the body's hull: its vertices, its facets (`D` vertex ids
+    /// each) and a point inside it.
+    Complete {
+        vertices: Vec<SVector<f64, D>>,
+        facets: Vec<[u32; D]>,
+        interior: SVector<f64, D>,
+        iterations: usize,
+    },
+    /// The body is flat (lies in a hyperplane within the tolerance): no interior, volume 0.
+    Degenerate { iterations: usize },
+    /// A cap, or lost adjacency from rounding.
+    Failed {
+        reason: &'static str,
+        iterations: usize,
+    },
+}
+
+/// The hull of `body` by the same beneath-beyond expansion as [`expand`], run until every facet
+/// is confirmed (its support gap `h(u_f) - d_f` within the tolerance) instead of only the
+/// nearest: every facet is queued (no upper bound prunes them), a confirmed facet leaves the
+/// queue, and the run ends when the queue is empty. The origin need not be inside. Caps: support
+/// queries at most `max_iterations + max_facets`, facets at most `max_facets`.
+pub fn hull<const D: usize, S: Support<D>>(body: &S, settings: &EpaSettings) -> HullOutcome<D> {
+    let scale = body.scale();
+    if !(scale.is_finite() && scale > 0.0) || D == 0 {
+        return HullOutcome::Degenerate { iterations: 0 };
+    }
+    let tol_vis = settings.visibility_tol * scale;
+    let tol_conv = settings.convergence_tol * scale;
+    let tol_flat = settings.closure_tol * scale;
+    let Some((start, _)) = initial_simplex(body, tol_flat) else {
+        return HullOutcome::Degenerate { iterations: 0 };
+    };
+    let Some(mut poly) = Polytope::simplex(start) else {
+        return HullOutcome::Failed {
+            reason: "degenerate starting simplex",
+            iterations: 0,
+        };
+    };
+    let cap = settings.max_iterations.saturating_add(settings.max_facets);
+    let mut iterations = 0;
+    while let Some((fi, d, u)) = poly.nearest() {
+        if iterations >= cap || poly.facets.len() > settings.max_facets {
+            return HullOutcome::Failed {
+                reason: "iteration or facet cap reached",
+                iterations,
+            };
+        }
+        iterations += 1;
+        let (s, h) = body.support(&u);
+        if !h.is_finite() {
+            return HullOutcome::Failed {
+                reason: "non-finite support value",
+                iterations,
+            };
+        }
+        if h - d <= tol_conv {
+            // A face of the body: it stays unless a later point sees it (then its slot is
+            // reused with a new generation and the replacements are queued).
+            poly.heap.pop();
+            continue;
+        }
+        if poly.verts.len() >= NONE as usize {
+            return HullOutcome::Failed {
+                reason: "too many vertices",
+                iterations,
+            };
+        }
+        if let Err(reason) = poly.add_point(fi, s, tol_vis) {
+            return HullOutcome::Failed { reason, iterations };
+        }
+    }
+    let facets = poly
+        .facets
+        .iter()
+        .filter(|f| f.alive)
+        .map(|f| f.v)
+        .collect();
+    HullOutcome::Complete {
+        interior: poly.centre,
+        vertices: poly.verts,
+        facets,
+        iterations,
+    }
+}
+
 fn unit<const D: usize>(k: usize) -> SVector<f64, D> {
     let mut e = SVector::<f64, D>::zeros();
     if k < D {

@@ -18,8 +18,14 @@
 //! - [`slip`]: grip force against translational and rotational slip; the twisting measure.
 //! - [`distribution`]: contact forces against an external wrench: optimal SOCP (clarabel) and
 //!   Kumar & Waldron's fast method, with their gap.
+//! - [`stability`]: Fearing's three conditions, each with its figure (equilibrium residual,
+//!   worst cone margin, force closure with the force reserve), and both distributions.
 //! - [`regrasp`]: where, in which directions and how hard a third finger restores a planar
 //!   two-finger grip.
+//! - [`volume`]: the grasp wrench space volume (GraspIt!'s second metric), from the whole hull
+//!   that [`epa::hull`] expands.
+//! - [`robust`]: the probability of force closure under contact-pose and friction noise (Monte
+//!   Carlo, fixed seed), Dex-Net's robust force closure and robust epsilon.
 //! - [`io`]: the JSON of `prehensile quality`.
 //!
 //! Units: SI (metres, newtons, kilograms) wherever a quantity has them; angles in radians.
@@ -39,8 +45,11 @@ mod linalg;
 pub mod minnorm;
 pub mod quality;
 pub mod regrasp;
+pub mod robust;
 pub mod slip;
+pub mod stability;
 pub mod support;
+pub mod volume;
 pub mod wrench;
 
 pub use contact::{Contact, ContactModel, PlanarContact};
