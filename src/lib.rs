@@ -22,6 +22,8 @@ pub mod taxonomy;
 pub mod builtins;
 pub mod problem;
 
+pub mod evaluation;
+
 pub mod planner;
 
 pub mod report;

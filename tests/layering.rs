@@ -56,6 +56,11 @@ const LAYERS: &[(&str, &[&str], &[&str])] = &[
         &[],
     ),
     (
+        "evaluation",
+        &["dsl", "engine", "kb", "problem", "taxonomy"],
+        &[],
+    ),
+    (
         "planner",
         &[
             "builtins",
@@ -82,6 +87,7 @@ const LAYERS: &[(&str, &[&str], &[&str])] = &[
             "builtins",
             "dsl",
             "engine",
+            "evaluation",
             "kb",
             "mechanics",
             "planner",

@@ -6,8 +6,10 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
+pub mod calibrate;
 pub mod check;
 pub mod choose;
+pub mod evaluate;
 pub mod fmt;
 pub mod plan;
 pub mod quality;
@@ -62,6 +64,10 @@ pub enum Command {
     Fmt(fmt::FmtArgs),
     /// Run rule regression cases; ends with "N passed, N failed"
     Test(test::TestArgs),
+    /// Measure the rules against a table of observed human grasps
+    Evaluate(evaluate::EvaluateArgs),
+    /// Fit the rules' certainty factors to a table of observed human grasps
+    Calibrate(calibrate::CalibrateArgs),
     /// Show a taxonomy as text, Graphviz DOT or JSON
     Taxonomy(taxonomy::TaxonomyArgs),
     /// Interactive session: state facts, choose, plan, ask why
@@ -90,6 +96,8 @@ pub fn run(command: Command) -> Outcome {
         Command::Check(a) => check::run(a),
         Command::Fmt(a) => fmt::run(a),
         Command::Test(a) => test::run(a),
+        Command::Evaluate(a) => evaluate::run(a),
+        Command::Calibrate(a) => calibrate::run(a),
         Command::Taxonomy(a) => taxonomy::run(a),
         Command::Repl(a) => repl::run(a),
     }
