@@ -122,6 +122,19 @@ fn a_list_gives_a_list() {
     assert_eq!(items[1]["nguyen"]["antipodal"], Value::Bool(true));
     assert!(items[1]["unresisted_wrench"].is_array());
     assert!(items[2]["conventions"]["torsion_gamma"].as_f64().unwrap() > 0.0);
+    // Volumes: the planar pair at (+-2, 0) with torque scale 1/2 is DOMAIN.md's 8 mu^2 / 3;
+    // two hard contacts in 3-D span a flat hull; soft ones a full one.
+    assert!((num(&items[0], "volume_l1") - 8.0 * 0.25 / 3.0).abs() < 1e-11);
+    assert_eq!(items[0]["volume_status"], "converged");
+    assert_eq!(
+        (num(&items[1], "volume_l1"), &items[1]["volume_status"]),
+        (0.0, &Value::from("flat"))
+    );
+    assert!(num(&items[2], "volume_l1") > 0.0);
+    assert!(
+        items[0].get("robust").is_none(),
+        "robust only when asked for"
+    );
     let empty = run(&[], Some("[]"));
     assert_eq!(empty.status.code(), Some(0));
     assert_eq!(json(&empty), Value::Array(Vec::new()));
@@ -232,6 +245,11 @@ fn help_documents_the_format() {
         "EXIT STATUS",
         "third_finger",
         "feasible_locations",
+        "volume_l1",
+        "--robust",
+        "--samples",
+        "Wilson",
+        "uniformly",
     ] {
         assert!(h.contains(needle), "--help lacks `{needle}`:\n{h}");
     }
@@ -389,4 +407,77 @@ fn bad_third_finger_requests_name_their_field() {
         r#"{"contacts": [{"point": [1, 0], "normal": [-1, 0]}], "third_finger": {"candidates": [{"point": [1, 0], "normal": [-1, 0]}]}}"#,
         "this grasp has 1 contacts",
     );
+}
+
+#[test]
+fn robust_figure_on_request_repeats_byte_for_byte() {
+    // A soft pair whose faces meet 20 deg off parallel with mu 0.2 (friction angle 11.3 deg):
+    // inside the cones, but tilts of 3 deg and mu -20 % push some trials out.
+    let grasp = r#"{"contacts": [{"point": [0.03, 0, 0], "normal": [-0.9848, 0.1736, 0]},
+                                 {"point": [-0.03, 0, 0], "normal": [1, 0, 0]}],
+                    "mu": 0.2, "contact": "soft", "patch_radius": 0.004, "torque_scale": 30}"#;
+    let args = ["--robust", "--samples", "400"];
+    let a = run(&args, Some(grasp));
+    let b = run(&args, Some(grasp));
+    assert_eq!(a.status.code(), Some(0), "{}", stderr(&a));
+    assert_eq!(a.stdout, b.stdout);
+    let v = json(&a);
+    let r = &v["robust"];
+    assert_eq!(r["samples"], 400);
+    let p = num(r, "probability");
+    assert!(p > 0.0 && p < 1.0, "{r}");
+    assert_eq!(
+        p,
+        r["force_closure"].as_f64().unwrap() / 400.0,
+        "the share of trials"
+    );
+    let lo = r["interval"][0].as_f64().unwrap();
+    let hi = r["interval"][1].as_f64().unwrap();
+    assert!(lo < p && p < hi);
+    assert_eq!(r["friction_noise"], "uniform");
+    assert!(r["epsilon_mean"].is_null());
+    // Nominally in force closure (Nguyen's margin is 11.3 - 10 deg).
+    assert_eq!(v["force_closure"], Value::Bool(true));
+    let quiet = run(
+        &[
+            "--robust",
+            "--samples",
+            "50",
+            "--position-sigma",
+            "0",
+            "--orientation-sigma",
+            "0",
+            "--friction-spread",
+            "0",
+            "--robust-epsilon",
+        ],
+        Some(grasp),
+    );
+    let q = json(&quiet);
+    assert_eq!(num(&q["robust"], "probability"), 1.0);
+    assert!((num(&q["robust"], "epsilon_mean") - num(&q, "epsilon_l1")).abs() < 1e-9);
+    let seeded = json(&run(
+        &["--robust", "--samples", "400", "--seed", "1"],
+        Some(grasp),
+    ));
+    assert_ne!(seeded["robust"]["force_closure"], r["force_closure"]);
+}
+
+#[test]
+fn robust_options_are_checked() {
+    let grasp = r#"{"contacts": [{"point": [1, 0], "normal": [-1, 0]}, {"point": [-1, 0], "normal": [1, 0]}]}"#;
+    for (args, needle) in [
+        (vec!["--robust", "--samples", "0"], "--samples"),
+        (
+            vec!["--robust", "--friction-spread", "1"],
+            "--friction-spread",
+        ),
+        (vec!["--robust", "--position-sigma=-1"], "--position-sigma"),
+        (vec!["--samples", "10"], "--robust"),
+    ] {
+        let o = run(&args, Some(grasp));
+        assert_eq!(o.status.code(), Some(2), "{args:?}");
+        assert!(stderr(&o).contains(needle), "{args:?}: {}", stderr(&o));
+        assert!(o.stdout.is_empty());
+    }
 }

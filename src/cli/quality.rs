@@ -7,7 +7,8 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::Outcome;
-use crate::mechanics::io::evaluate_json;
+use crate::mechanics::io::evaluate_json_with;
+use crate::mechanics::robust::{MAX_SAMPLES, RobustParams, SEED};
 
 const FORMAT: &str = "\
 INPUT (a grasp object, or a list of them; a list gives a list out):
@@ -34,9 +35,21 @@ CONVENTIONS:
   +-gamma n, gamma = (3 pi/16) mu patch_radius (Hertzian patch, elliptic limit surface).
 
 OUTPUT (JSON, fixed key order, numbers to 12 significant digits):
-  force_closure, rank, epsilon_l1, epsilon_linf, distance_to_hull, weakest_wrench,
-  unresisted_wrench, nguyen (two contacts), conventions, contacts (frames as used),
-  wrench_count, solver.
+  force_closure, rank, epsilon_l1, epsilon_linf, volume_l1 (volume of the L1 wrench hull
+  conv(primitive wrenches), GraspIt!'s second metric; 0 when flat), volume_status
+  (converged, flat or failed), distance_to_hull, weakest_wrench, unresisted_wrench, nguyen
+  (two contacts), conventions, contacts (frames as used), wrench_count, solver, and with
+  --robust: robust.
+
+ROBUST (--robust; Dex-Net's robust force closure):
+  the share of Monte Carlo trials still in force closure when every contact independently
+  moves by N(0, position_sigma^2) per axis and its normal tilts by N(0, orientation_sigma^2)
+  about each tangent axis (in the plane: one angle), and mu is drawn once per trial uniformly
+  in mu (1 +- friction_spread). Prints samples, force_closure (trials in closure),
+  probability, interval (95 % Wilson), epsilon_mean (with --robust-epsilon: mean eps_L1, 0
+  for a trial without closure), the noise and the seed. The seed is fixed: the same input
+  prints the same figure. position_sigma is in the units of the points (the default 0.002 is
+  2 mm for points in metres).
 
 EXIT STATUS: 0 answered (force closure or not); 2 unreadable or invalid input, with an error
 naming the grasp, contact and field.
@@ -50,6 +63,38 @@ EXAMPLE:
 pub struct QualityArgs {
     /// JSON file with the grasp(s); `-` or nothing reads standard input
     pub file: Option<PathBuf>,
+    /// Also the robust figure: the probability of force closure under pose and friction noise
+    #[arg(long)]
+    pub robust: bool,
+    /// Monte Carlo trials of --robust
+    #[arg(long, default_value_t = 200, value_name = "N", requires = "robust")]
+    pub samples: usize,
+    /// Standard deviation of each coordinate of a contact's position error, in the units of
+    /// the points
+    #[arg(
+        long,
+        default_value_t = 0.002,
+        value_name = "LENGTH",
+        requires = "robust"
+    )]
+    pub position_sigma: f64,
+    /// Standard deviation of a normal's tilt about each tangent axis, in degrees
+    #[arg(long, default_value_t = 3.0, value_name = "DEG", requires = "robust")]
+    pub orientation_sigma: f64,
+    /// Half-width of the uniform friction noise, relative to mu (0.2: mu +- 20 %)
+    #[arg(
+        long,
+        default_value_t = 0.2,
+        value_name = "FRACTION",
+        requires = "robust"
+    )]
+    pub friction_spread: f64,
+    /// Also the mean eps_L1 over the trials (Dex-Net's robust epsilon; slower)
+    #[arg(long, requires = "robust")]
+    pub robust_epsilon: bool,
+    /// Seed of the noise
+    #[arg(long, default_value_t = SEED, requires = "robust")]
+    pub seed: u64,
 }
 
 pub fn run(args: QualityArgs) -> Outcome {
@@ -62,7 +107,45 @@ pub fn run(args: QualityArgs) -> Outcome {
         Ok(t) => t,
         Err(e) => return super::input_error("quality", format!("{name}: {e}")),
     };
-    match evaluate_json(&text) {
+    let robust = if args.robust {
+        if !(1..=MAX_SAMPLES).contains(&args.samples) {
+            return super::input_error(
+                "quality",
+                format!(
+                    "--samples: must be between 1 and {MAX_SAMPLES}, got {}",
+                    args.samples
+                ),
+            );
+        }
+        for (flag, v) in [
+            ("--position-sigma", args.position_sigma),
+            ("--orientation-sigma", args.orientation_sigma),
+        ] {
+            if !(v.is_finite() && v >= 0.0) {
+                return super::input_error("quality", format!("{flag}: must be >= 0, got {v}"));
+            }
+        }
+        if !(args.friction_spread.is_finite() && (0.0..1.0).contains(&args.friction_spread)) {
+            return super::input_error(
+                "quality",
+                format!(
+                    "--friction-spread: must be at least 0 and below 1, got {}",
+                    args.friction_spread
+                ),
+            );
+        }
+        Some(RobustParams {
+            samples: args.samples,
+            position_sigma: args.position_sigma,
+            orientation_sigma: args.orientation_sigma.to_radians(),
+            friction_spread: args.friction_spread,
+            with_epsilon: args.robust_epsilon,
+            seed: args.seed,
+        })
+    } else {
+        None
+    };
+    match evaluate_json_with(&text, robust.as_ref()) {
         Ok(out) => {
             println!("{out}");
             Outcome::Success

@@ -21,6 +21,10 @@
 //! The input is parsed by hand from a `serde_json::Value` so every error names its place:
 //! `grasp 2: contacts[1].normal: must be a non-zero vector`.
 //!
+//! The answer carries, beside epsilon, `volume_l1`: the volume of the L1 wrench hull
+//! ([`volume`](super::volume)); and, when asked for ([`evaluate_json_with`]), `robust`: the
+//! [`robust`](super::robust) probability of force closure under pose and friction noise.
+//!
 //! Output keys come in a fixed order and every number is rounded to 12 significant digits, so
 //! the same input prints the same bytes on every platform.
 
@@ -37,6 +41,8 @@ use super::quality::{
     MAX_EDGES, PlanarQualityParams, QualityParams, QualityReport, SolverInfo, analyse,
 };
 use super::regrasp::{PlanarWrench, ThirdFinger, third_finger};
+use super::robust::{RobustParams, RobustReport, robust_quality, robust_quality_planar};
+use super::volume::{VolumeReport, volume_l1};
 use super::wrench::{
     check_params, check_planar_params, planar_wrenches_from_frames, wrenches_from_frames,
 };
@@ -533,6 +539,11 @@ pub struct QualityResponse {
     pub rank: usize,
     pub epsilon_l1: f64,
     pub epsilon_linf: f64,
+    /// Volume of the L1 wrench hull conv(primitive wrenches) (GraspIt!'s second metric), in
+    /// scaled wrench units to the power of the dimension; 0 when the hull is flat.
+    pub volume_l1: f64,
+    /// `converged`, `flat` (rank below the dimension) or `failed` (a lower bound).
+    pub volume_status: &'static str,
     pub distance_to_hull: f64,
     pub weakest_wrench: Option<Vec<f64>>,
     pub unresisted_wrench: Option<Vec<f64>>,
@@ -543,6 +554,10 @@ pub struct QualityResponse {
     pub contacts: Vec<ContactInfo>,
     pub wrench_count: usize,
     pub solver: SolverInfo,
+    /// Asked for with `--robust`: the probability of force closure under pose and friction
+    /// noise (Monte Carlo, fixed seed).
+    #[serde(skip_serializing_if = "Option::is_none")]
+    pub robust: Option<RobustReport>,
     /// Asked for with `third_finger`: where, how and how hard a third finger restores the pair.
     #[serde(skip_serializing_if = "Option::is_none")]
     pub third_finger: Option<ThirdFingerResponse>,
@@ -582,6 +597,7 @@ const TORSION: &str = "elliptic limit surface (|f_t| / mu)^2 + (tau / gamma)^2 <
 
 fn respond(
     report: QualityReport,
+    volume: VolumeReport,
     conventions: Conventions,
     contacts: Vec<ContactInfo>,
     nguyen: Option<NguyenTest>,
@@ -598,6 +614,8 @@ fn respond(
         rank: report.rank,
         epsilon_l1: stable(report.epsilon_l1),
         epsilon_linf: stable(report.epsilon_linf),
+        volume_l1: stable(volume.volume),
+        volume_status: volume.status,
         // Below the solver's tolerance a distance is round-off.
         distance_to_hull: if report.distance_to_hull <= report.solver.tolerance {
             0.0
@@ -614,7 +632,20 @@ fn respond(
             tolerance: stable(report.solver.tolerance),
             ..report.solver
         },
+        robust: None,
         third_finger: None,
+    }
+}
+
+fn stable_robust(r: RobustReport) -> RobustReport {
+    RobustReport {
+        probability: stable(r.probability),
+        interval: [stable(r.interval[0]), stable(r.interval[1])],
+        epsilon_mean: r.epsilon_mean.map(stable),
+        position_sigma: stable(r.position_sigma),
+        orientation_sigma: stable(r.orientation_sigma),
+        friction_spread: stable(r.friction_spread),
+        ..r
     }
 }
 
@@ -678,6 +709,14 @@ fn third_finger_response(
 
 /// Evaluates one parsed grasp.
 pub fn evaluate(req: &GraspRequest) -> Result<QualityResponse, InputError> {
+    evaluate_with(req, None)
+}
+
+/// Evaluates one parsed grasp, with the robust figure when `robust` is given.
+pub fn evaluate_with(
+    req: &GraspRequest,
+    robust: Option<&RobustParams>,
+) -> Result<QualityResponse, InputError> {
     match req {
         GraspRequest::Spatial { contacts, params } => {
             check_params(params).map_err(from_mechanics)?;
@@ -689,6 +728,7 @@ pub fn evaluate(req: &GraspRequest) -> Result<QualityResponse, InputError> {
                 .map_err(from_mechanics)?;
             let set = wrenches_from_frames(&frames, params);
             let report = analyse(&set);
+            let volume = volume_l1(&set);
             let v3 = |v: &Vector3<f64>| stable_vec(&[v.x, v.y, v.z]);
             let infos = frames
                 .iter()
@@ -734,7 +774,13 @@ pub fn evaluate(req: &GraspRequest) -> Result<QualityResponse, InputError> {
                 epsilon_l1: EPS_L1,
                 epsilon_linf: EPS_LINF,
             };
-            Ok(respond(report, conventions, infos, nguyen))
+            let mut out = respond(report, volume, conventions, infos, nguyen);
+            if let Some(r) = robust {
+                out.robust = Some(stable_robust(
+                    robust_quality(contacts, params, r).map_err(from_mechanics)?,
+                ));
+            }
+            Ok(out)
         }
         GraspRequest::Planar {
             contacts,
@@ -750,6 +796,7 @@ pub fn evaluate(req: &GraspRequest) -> Result<QualityResponse, InputError> {
                 .map_err(from_mechanics)?;
             let set = planar_wrenches_from_frames(&frames, params);
             let report = analyse(&set);
+            let volume = volume_l1(&set);
             let infos = frames
                 .iter()
                 .enumerate()
@@ -783,7 +830,12 @@ pub fn evaluate(req: &GraspRequest) -> Result<QualityResponse, InputError> {
                 epsilon_l1: EPS_L1,
                 epsilon_linf: EPS_LINF,
             };
-            let mut out = respond(report, conventions, infos, nguyen);
+            let mut out = respond(report, volume, conventions, infos, nguyen);
+            if let Some(r) = robust {
+                out.robust = Some(stable_robust(
+                    robust_quality_planar(contacts, params, r).map_err(from_mechanics)?,
+                ));
+            }
             if let Some(t) = third {
                 out.third_finger = third_finger_response(contacts, params.mu, t)?;
             }
@@ -795,6 +847,11 @@ pub fn evaluate(req: &GraspRequest) -> Result<QualityResponse, InputError> {
 /// Evaluates a JSON document (one grasp object, or a list of them) and returns the
 /// pretty-printed JSON answer.
 pub fn evaluate_json(text: &str) -> Result<String, InputError> {
+    evaluate_json_with(text, None)
+}
+
+/// [`evaluate_json`], with the robust figure of every grasp when `robust` is given.
+pub fn evaluate_json_with(text: &str, robust: Option<&RobustParams>) -> Result<String, InputError> {
     let v: Value =
         serde_json::from_str(text).map_err(|e| err("input", format!("invalid JSON: {e}")))?;
     let out = match &v {
@@ -802,14 +859,14 @@ pub fn evaluate_json(text: &str) -> Result<String, InputError> {
             let mut out = Vec::with_capacity(items.len());
             for (i, g) in items.iter().enumerate() {
                 let r = parse_grasp(g)
-                    .and_then(|req| evaluate(&req))
+                    .and_then(|req| evaluate_with(&req, robust))
                     .map_err(|e| err(format!("grasp {i}: {}", e.path), e.message))?;
                 out.push(r);
             }
             serde_json::to_string_pretty(&out)
         }
         other => {
-            let r = evaluate(&parse_grasp(other)?)?;
+            let r = evaluate_with(&parse_grasp(other)?, robust)?;
             serde_json::to_string_pretty(&r)
         }
     };
