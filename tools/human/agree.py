@@ -8,12 +8,13 @@ Two commands, standard library only:
       the part has), each leaf ranking the Feix grasps most observed in it. Fitted on the whole
       table and cross-validated by object (every row of an object in one fold).
 
-  agree.py rules     [--bin PATH] [--kb DIR] [--taxonomy cutkosky|feix] [--rows] [--folds 5]
-      The rule base itself: each row becomes a problem file (the human hand, the object as a
-      primitive of its size and mass, the task from its task group), `prehensile choose` ranks
-      the grasps, and the ranking is compared with the observations. With the Cutkosky taxonomy,
-      Cutkosky 1-16 are read as Feix 1-16 (DOMAIN.md: one to one); Feix-only grasps are then
-      never predicted.
+  agree.py rules     [--bin PATH] [--kb DIR] [--map FILE|builtin] [--merge-feix] [--rows]
+      The rule base itself: each row becomes a problem file through the column mapping that
+      `prehensile evaluate` reads (tests/data/human/yale_calibration.map.json; `builtin` is this
+      script's own: no shape for a floppy part, `rigidity` stated), `prehensile choose` ranks the
+      grasps, and the ranking is compared with the observations. Cutkosky 1-16 are read as Feix
+      1-16 (DOMAIN.md: one to one); `--merge-feix` adds the Feix-only grasps, each with the MYCIN
+      combination of the `suggest feix.X` evidence that fired (an estimate of ranking in Feix).
 
 Figures (rows with at least --min-observations, default 5): `covered` is the share of all
 observations that the first choice accounts for (pooled over rows), `per-row` the mean of each
