@@ -77,6 +77,10 @@ pub mod code {
     pub const ONE_PER_PROBLEM: &str = "E0124";
     /// `known(...)` whose argument does not name a fact: `known(object)`, `known(x > 1)`.
     pub const KNOWN_ARGUMENT: &str = "E0125";
+    /// A mapping between taxonomies (`cutkosky: cutkosky.medium_wrap` in a Feix grasp) that names
+    /// no node of the other taxonomy, pairs a grasp with a branch, or disagrees with the other
+    /// taxonomy's mapping.
+    pub const BAD_MAPPING: &str = "E0126";
 
     /// Operands or a value of the wrong dimension: `object.mass > 5 mm`.
     pub const DIMENSION: &str = "E0201";

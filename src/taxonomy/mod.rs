@@ -8,6 +8,7 @@
 //! numbers, unknown parents and attachment cycles with the file and span of the offending node.
 
 mod attr;
+mod mapping;
 mod render;
 
 use std::collections::{BTreeMap, HashMap};
@@ -21,6 +22,7 @@ use serde::Serialize;
 use crate::dsl::ast::{NodeDecl, NodeKeyword, Span, TaxonomyDecl};
 
 pub use attr::AttrValue;
+pub use mapping::resolve_value as resolve_mapping;
 pub use render::{Format, RenderOptions};
 
 /// A node of one taxonomy. Cheap to copy; valid only for the taxonomy that produced it.
@@ -123,6 +125,18 @@ pub enum TaxonomyError {
     },
     #[error("taxonomy `{taxonomy}` has no nodes")]
     Empty { taxonomy: String },
+    #[error(
+        "node `{name}` of taxonomy `{taxonomy}` maps to `{value}`, which is no node of taxonomy `{other}`"
+    )]
+    BadMapping {
+        taxonomy: String,
+        name: String,
+        /// The taxonomy the attribute's key names.
+        other: String,
+        value: String,
+        file: String,
+        span: Span,
+    },
 }
 
 impl TaxonomyError {
@@ -133,7 +147,8 @@ impl TaxonomyError {
             | TaxonomyError::DuplicateNumber { file, span, .. }
             | TaxonomyError::UnknownParent { file, span, .. }
             | TaxonomyError::Cycle { file, span, .. }
-            | TaxonomyError::WrongTaxonomy { file, span, .. } => Some((file, *span)),
+            | TaxonomyError::WrongTaxonomy { file, span, .. }
+            | TaxonomyError::BadMapping { file, span, .. } => Some((file, *span)),
             TaxonomyError::Empty { .. } => None,
         }
     }
@@ -615,10 +630,12 @@ impl Builder {
     }
 }
 
-/// Every taxonomy of a knowledge base, by name.
+/// Every taxonomy of a knowledge base, by name, with the correspondences between their nodes
+/// (`mapping.rs`).
 #[derive(Clone, Debug, Default)]
 pub struct Taxonomies {
     list: Vec<Taxonomy>,
+    links: mapping::Links,
 }
 
 impl Taxonomies {
@@ -644,16 +661,74 @@ impl Taxonomies {
                 Err(e) => errors.extend(e),
             }
         }
+        let (links, bad) = mapping::Links::build(&list);
+        errors.extend(bad);
         if errors.is_empty() {
-            Ok(Taxonomies { list })
+            Ok(Taxonomies { list, links })
         } else {
             Err(errors)
         }
     }
 
-    /// Wraps already-built taxonomies.
+    /// Wraps already-built taxonomies; mapping attributes that name no node are left out.
     pub fn from_list(list: Vec<Taxonomy>) -> Taxonomies {
-        Taxonomies { list }
+        let (links, _) = mapping::Links::build(&list);
+        Taxonomies { list, links }
+    }
+
+    /// The nodes of other taxonomies that node `id` of taxonomy `tax` corresponds to (its own
+    /// mapping attributes and those of other taxonomies naming it), in taxonomy then node
+    /// order.
+    pub fn counterparts(&self, tax: &str, id: NodeId) -> Vec<(&Taxonomy, NodeId)> {
+        let Some(ti) = self.index_of(tax) else {
+            return Vec::new();
+        };
+        self.links
+            .of(ti, id)
+            .iter()
+            .filter_map(|(ui, m)| self.list.get(*ui).map(|u| (u, *m)))
+            .collect()
+    }
+
+    /// The nodes whose evidence counts for node `id` of taxonomy `tax`: the node and its
+    /// ancestors, and for each of these its counterparts and their ancestors in the other
+    /// taxonomies. Pairs of (taxonomy index, node), each once, sorted.
+    pub fn evidence_sources(&self, tax: &str, id: NodeId) -> Vec<(usize, NodeId)> {
+        let (Some(ti), Some(t)) = (self.index_of(tax), self.get(tax)) else {
+            return Vec::new();
+        };
+        let mut out: Vec<(usize, NodeId)> = Vec::new();
+        for a in t.path_to_root(id) {
+            out.push((ti, a));
+            for (ui, m) in self.links.of(ti, a) {
+                if let Some(u) = self.list.get(*ui) {
+                    out.extend(u.path_to_root(*m).into_iter().map(|p| (*ui, p)));
+                }
+            }
+        }
+        out.sort();
+        out.dedup();
+        out
+    }
+
+    /// The nodes whose listing in a hand's `realises` or `approximates` makes node `id` of
+    /// taxonomy `tax` formable: the node and its ancestors, and the counterparts of the node
+    /// itself (not of its ancestors: a hand that forms every Cutkosky power grasp need not form
+    /// the Feix power grasps Cutkosky lacks) with their ancestors.
+    pub fn realisation_sources(&self, tax: &str, id: NodeId) -> Vec<(usize, NodeId)> {
+        let (Some(ti), Some(t)) = (self.index_of(tax), self.get(tax)) else {
+            return Vec::new();
+        };
+        let mut out: Vec<(usize, NodeId)> =
+            t.path_to_root(id).into_iter().map(|a| (ti, a)).collect();
+        for (ui, m) in self.links.of(ti, id) {
+            if let Some(u) = self.list.get(*ui) {
+                out.extend(u.path_to_root(*m).into_iter().map(|p| (*ui, p)));
+            }
+        }
+        out.sort();
+        out.dedup();
+        out
     }
 
     /// The taxonomy with this name.

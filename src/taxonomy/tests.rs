@@ -331,3 +331,91 @@ fn deep_trees_build_without_recursion() {
             > 3000
     );
 }
+
+/// Two taxonomies from text, mapped onto each other by attributes named after the other.
+fn mapped(text: &str) -> Result<Taxonomies, Vec<TaxonomyError>> {
+    let parsed = crate::dsl::parse(crate::dsl::source::FileId(0), text);
+    assert!(parsed.diagnostics.is_empty(), "{:?}", parsed.diagnostics);
+    let blocks: Vec<TaxonomyBlock<'_>> = parsed
+        .ast
+        .items
+        .iter()
+        .filter_map(|i| match i {
+            crate::dsl::ast::Item::Taxonomy(t) => Some(TaxonomyBlock {
+                file: "m.tax",
+                decl: t,
+            }),
+            _ => None,
+        })
+        .collect();
+    Taxonomies::build(&blocks)
+}
+
+const MAPPED: &str = r#"
+taxonomy a "A" {
+  node root "Root" {
+    node side "Side" {
+      b: b.top
+      grasp wrap #1 "Wrap" { b: b.wrap }
+      grasp only_a #7 "Only in a"
+    }
+  }
+}
+taxonomy b "B" {
+  node top "Top" {
+    grasp wrap #3 "Wrap"
+    grasp pinch #4 "Pinch" { a: 7 }
+  }
+}
+"#;
+
+#[test]
+fn mappings_hold_both_ways_and_feed_evidence_sources() {
+    let ts = mapped(MAPPED).unwrap();
+    let a = ts.get("a").unwrap();
+    let b = ts.get("b").unwrap();
+    let id = |t: &Taxonomy, n: &str| t.by_name(n).unwrap();
+    // Written on a's side (a name) and on b's side (a number): both directions hold.
+    let wrap: Vec<String> = ts
+        .counterparts("a", id(a, "wrap"))
+        .iter()
+        .map(|(t, n)| t.qualified(*n))
+        .collect();
+    assert_eq!(wrap, ["b.wrap"]);
+    let back: Vec<String> = ts
+        .counterparts("a", id(a, "only_a"))
+        .iter()
+        .map(|(t, n)| t.qualified(*n))
+        .collect();
+    assert_eq!(back, ["b.pinch"]);
+    // a.wrap counts its own path, b.wrap's path, and b.top again through a.side: once each.
+    let names = |v: Vec<(usize, NodeId)>| -> Vec<String> {
+        v.into_iter()
+            .map(|(t, n)| ts.at(t).unwrap().qualified(n))
+            .collect()
+    };
+    assert_eq!(
+        names(ts.evidence_sources("a", id(a, "wrap"))),
+        ["a.root", "a.side", "a.wrap", "b.top", "b.wrap"]
+    );
+    // Realisation follows only the node's own counterpart, not its ancestors'.
+    assert_eq!(
+        names(ts.realisation_sources("a", id(a, "only_a"))),
+        ["a.root", "a.side", "a.only_a", "b.top", "b.pinch"]
+    );
+    assert_eq!(
+        names(ts.realisation_sources("b", id(b, "wrap"))),
+        ["a.root", "a.side", "a.wrap", "b.top", "b.wrap"]
+    );
+}
+
+#[test]
+fn a_mapping_that_names_nothing_is_a_located_error() {
+    let errs = mapped(&MAPPED.replace("a: 7", "a: 9")).unwrap_err();
+    assert_eq!(errs.len(), 1);
+    assert!(
+        matches!(&errs[0], TaxonomyError::BadMapping { name, other, .. } if name == "pinch" && other == "a"),
+        "{errs:?}"
+    );
+    assert!(errs[0].location().is_some());
+}

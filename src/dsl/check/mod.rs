@@ -3,7 +3,8 @@
 //!
 //! What it reports: unknown taxonomy nodes, taxonomies, slots, builtins, hands, rules, names,
 //! units and slot types (with "did you mean"); duplicate names; wrong argument counts and names;
-//! taxonomy cycles and unknown parents; dimension and type mismatches; out-of-range values;
+//! taxonomy cycles and unknown parents; mappings between taxonomies that name no node, pair a
+//! grasp with a branch or disagree (`mapping.rs`); dimension and type mismatches; out-of-range values;
 //! rules without a rationale and items out of place for their file's extension (warnings).
 //!
 //! What it needs from outside: only the builtins' signatures ([`CheckEnv`]), filled by the
@@ -14,6 +15,7 @@
 
 mod infer;
 mod items;
+mod mapping;
 mod shapes;
 mod slot_types;
 mod symbols;
@@ -81,6 +83,7 @@ pub fn analyze(files: &[CheckInput<'_>], env: &CheckEnv) -> Analysis {
     let mut diagnostics = Vec::new();
     let symbols = symbols::collect(files, &mut diagnostics);
     items::check_cases_unique(files, &mut diagnostics);
+    mapping::check(files, &symbols, &mut diagnostics);
     for f in files {
         items::check_file(f, &symbols, env, &mut diagnostics);
     }
