@@ -92,11 +92,12 @@ def main(argv=None):
 
     cid = sim.connect()
     records = []
+    skipped = []
     timing = {}
     for set_name in sets:
         t0 = time.monotonic()
         try:
-            recs, t = run_set(set_name, indices, args, binary, out, cid)
+            recs, t = run_set(set_name, indices, args, binary, out, cid, skipped)
         except (FileNotFoundError, RuntimeError, ValueError, OSError) as e:
             return fail(f"--set {set_name}: {e}")
         records += recs
@@ -122,10 +123,13 @@ def main(argv=None):
         "pose_checks": bench.pose_checks(records),
         "by_set": {s: bench.totals([r for r in records if r["set"] == s]) for s in sets},
         "objects": records,
+        "skipped": [{"name": n, "why": w} for n, w in skipped],
     }
     path = Path(args.json) if args.json else out / "summary.json"
     path.write_text(json.dumps(summary, indent=1, sort_keys=True) + "\n")
     print_totals(summary)
+    for n, w in skipped:
+        print(f"skipped {n}: {w}")
     pc = summary["pose_checks"]
     print(f"pose checks: the plan's object.pose differs from the problem's for "
           f"{pc['object_pose_differs']} objects; its centre of mass for "
@@ -138,7 +142,7 @@ def main(argv=None):
     return check(summary["totals"], args)
 
 
-def run_set(set_name, indices, args, binary, out, cid):
+def run_set(set_name, indices, args, binary, out, cid, skipped):
     folder = out / set_name
     folder.mkdir(parents=True, exist_ok=True)
     cache = Path(args.vhacd_cache) if args.vhacd_cache else out / "vhacd-cache"
@@ -150,8 +154,8 @@ def run_set(set_name, indices, args, binary, out, cid):
         files = [it.example for it in items]
         hand = args.example_hand
     else:
-        items = (objects.random_items(indices) if set_name == "random"
-                 else objects.reference_items(cache))
+        items = (objects.random_items(indices, skipped) if set_name == "random"
+                 else objects.reference_items(cache, skipped=skipped))
         t = time.monotonic()
         items = bench.settle_all(items, args.seed, args.poses, cid, print)
         t_settle = time.monotonic() - t

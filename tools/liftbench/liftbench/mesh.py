@@ -29,6 +29,9 @@ def load(path, scale=1.0):
     pieces = [(v * scale, t) for v, t in pieces if len(t) > 0]
     if not pieces:
         raise MeshError(f"{path}: no triangles")
+    if not all(np.isfinite(v).all() for v, _ in pieces):
+        # random_urdfs 168 has `v nan nan nan` lines: neither the planner nor PyBullet can use it.
+        raise MeshError(f"{path}: a vertex is not a finite number")
     return pieces
 
 

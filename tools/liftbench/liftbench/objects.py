@@ -108,7 +108,9 @@ def _mesh_body(shape, pieces, mass):
     return sim.Body(shape=shape, mass=mass, com=com, inertia=inertia)
 
 
-def random_items(indices):
+def random_items(indices, skipped=None):
+    """The random_urdfs objects; one whose mesh cannot be used is left out and listed in
+    `skipped` as (name, why)."""
     import pybullet_data
 
     root = Path(pybullet_data.getDataPath()) / "random_urdfs"
@@ -117,7 +119,13 @@ def random_items(indices):
         if not 0 <= i < RANDOM_LIMIT:
             raise ValueError(f"random_urdfs {i:03d} is kept for evaluation")
         obj = root / f"{i:03d}" / f"{i:03d}.obj"
-        pieces = meshes.load(obj, RANDOM_SCALE)
+        try:
+            pieces = meshes.load(obj, RANDOM_SCALE)
+        except meshes.MeshError as e:
+            if skipped is None:
+                raise
+            skipped.append((f"random_{i:03d}", str(e)))
+            continue
         # The OBJ's `o` groups are already convex pieces: the simulator's hulls are the mesh.
         body = _mesh_body(("mesh", obj, RANDOM_SCALE), pieces, RANDOM_MASS)
         items.append(Item(name=f"random_{i:03d}", set="random", pieces=pieces, mass=RANDOM_MASS,
@@ -126,7 +134,7 @@ def random_items(indices):
     return items
 
 
-def reference_items(cache_dir, log=print):
+def reference_items(cache_dir, log=print, skipped=None):
     """The YCB and trimesh meshes of ../shared/data/meshes/reference, scaled as MANIFEST.tsv
     says. The simulator gets a V-HACD decomposition of each (PyBullet would otherwise collide
     with one convex hull), computed once into `cache_dir`; the planner gets the mesh itself."""
@@ -142,7 +150,13 @@ def reference_items(cache_dir, log=print):
         f = row["file"]
         scale = float(row["scale_to_m"])
         path = ref / f
-        pieces = meshes.load(path, scale)
+        try:
+            pieces = meshes.load(path, scale)
+        except meshes.MeshError as e:
+            if skipped is None:
+                raise
+            skipped.append((Path(f).stem, str(e)))
+            continue
         if f in YCB:
             mass, material = YCB[f]
         else:

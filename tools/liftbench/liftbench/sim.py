@@ -36,6 +36,7 @@ PAD_SPIN_LENGTH = 0.002
 # mesh 2 mm wider between the pads than the planner sees it; 0.2 mm keeps contacts robust.
 OBJECT_MARGIN = 0.0002
 PAD_MASS = 0.02
+COUPLED = True  # the pads move symmetrically (see _add_gripper)
 BASE_MASS = 0.5
 APPROACH_SPEED = 0.1  # m/s
 CLOSE_TIME = 1.0  # s
@@ -280,6 +281,13 @@ def _add_gripper(cid, g, start_pos, q):
         )
     # The pads touch neither each other nor the base.
     pb.setCollisionFilterPair(gid, gid, 0, 1, 0, physicsClientId=cid)
+    if COUPLED:
+        # The jaw's fingers are linked (the 2F-85's one actuator drives both through its
+        # linkage): q_a = -q_b. Without this, two independent force-limited pads let a part
+        # squeezed along a steep v_o sink through the jaw under its own weight.
+        gear = pb.createConstraint(gid, 0, gid, 1, pb.JOINT_GEAR, [1, 0, 0], [0, 0, 0], [0, 0, 0],
+                                   physicsClientId=cid)
+        pb.changeConstraint(gear, gearRatio=1, maxForce=10000, erp=0.8, physicsClientId=cid)
     anchor = pb.createConstraint(
         gid, -1, -1, -1, pb.JOINT_FIXED, [0, 0, 0], [0, 0, 0], list(map(float, start_pos)),
         childFrameOrientation=q, physicsClientId=cid,
