@@ -56,7 +56,7 @@ pub struct TableArgs {
     /// Rows with fewer observed grasps are left out of the totals
     #[arg(long, value_name = "N", default_value_t = DEFAULT_MIN_OBSERVATIONS)]
     pub min_observations: u32,
-    /// The taxonomy to rank grasps in (default: feix when the knowledge base has it, else cutkosky)
+    /// The taxonomy to rank grasps in (default: feix when the knowledge base has it and the hand forms its grasps, else cutkosky)
     #[arg(long, value_name = "NAME")]
     pub taxonomy: Option<String>,
     /// Load the knowledge base from this folder instead of the shipped one
@@ -128,7 +128,7 @@ pub(crate) fn load(args: &TableArgs, command: &str) -> Result<Loaded, Outcome> {
     let taxonomy = args
         .taxonomy
         .clone()
-        .unwrap_or_else(|| default_taxonomy(&kb).to_string());
+        .unwrap_or_else(|| default_taxonomy(&kb, mapping.hand()).to_string());
     let settings = Settings {
         taxonomy,
         min_observations: args.min_observations,

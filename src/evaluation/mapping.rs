@@ -18,7 +18,8 @@
 //! ```
 //!
 //! Entries apply in order, each where its `when` holds (every column named equals the value, or
-//! one of the values listed); a later entry's slot replaces an earlier one's. In values,
+//! one of the values listed); a later entry's slot replaces an earlier one's, and `null` removes
+//! it (a floppy object has no shape to state). In values,
 //! `{a}` `{b}` `{c}` are the row's dimensions in cm (`15 cm`) and `{mass}` its mass in g. The
 //! row's problem is written in the grasp language and loaded the way a `case` block's is
 //! (`Problem::from_source`): no file per row, and the loader's rules (units, primitives, the
@@ -67,8 +68,9 @@ impl OneOrMany {
 struct Entry {
     #[serde(default)]
     when: BTreeMap<String, OneOrMany>,
+    /// Slot -> value; `null` removes a slot an earlier entry set.
     #[serde(default)]
-    set: BTreeMap<String, String>,
+    set: BTreeMap<String, Option<String>>,
     /// Free text for the reader of the file.
     #[serde(default, rename = "why")]
     _why: Option<String>,
@@ -210,7 +212,10 @@ fn slots<'e>(entries: &'e [Entry], row: &Row) -> BTreeMap<&'e str, &'e str> {
             .all(|(col, want)| row.column(col).is_some_and(|v| want.matches(v)));
         if holds {
             for (k, v) in &e.set {
-                out.insert(k.as_str(), v.as_str());
+                match v {
+                    Some(v) => out.insert(k.as_str(), v.as_str()),
+                    None => out.remove(k.as_str()),
+                };
             }
         }
     }

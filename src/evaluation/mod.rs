@@ -59,9 +59,18 @@ pub enum EvaluationError {
     Calibration(String),
 }
 
-/// The taxonomy evaluate compares in: `feix` when the knowledge base has it, else `cutkosky`.
-pub fn default_taxonomy(kb: &KnowledgeBase) -> &'static str {
-    if kb.taxonomies().get("feix").is_some() {
+/// The taxonomy evaluate compares in: `feix` when the knowledge base has it and `hand` forms
+/// some of its grasps (its `realises` or `approximates` name a Feix node), else `cutkosky`.
+pub fn default_taxonomy(kb: &KnowledgeBase, hand: &str) -> &'static str {
+    let names_feix = kb.hand(hand).is_some_and(|h| {
+        ["realises", "approximates"].iter().any(|slot| {
+            h.get(slot).and_then(|v| v.as_list()).is_some_and(|l| {
+                l.iter()
+                    .any(|n| n.as_node().is_some_and(|n| &*n.taxonomy == "feix"))
+            })
+        })
+    });
+    if kb.taxonomies().get("feix").is_some() && names_feix {
         "feix"
     } else {
         "cutkosky"
