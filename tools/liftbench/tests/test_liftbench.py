@@ -170,3 +170,34 @@ def test_the_simulator_places_the_model_frame_where_it_is_told():
         import pybullet as pb
 
         pb.disconnect(cid)
+
+
+def test_a_box_is_lifted_with_the_squeeze_friction_needs_and_dropped_with_a_third_of_it():
+    pytest.importorskip("pybullet")
+    from liftbench import sim
+
+    # 0.1 kg, 40 mm cube on the table; mu 1: two pads hold it from m g / (2 mu) = 0.49 N each.
+    half = 0.02
+    body = sim.Body(shape=("box", [half] * 3), mass=0.1, com=np.zeros(3),
+                    inertia=np.eye(3) * (2 * half) ** 2 / 6)
+    jaw = sim.Gripper(pad=(0.022, 0.038), thickness=0.012, max_opening=0.085, max_force=235.0,
+                      mu=1.0)
+    needed = 0.1 * sim.GRAVITY / 2
+    cid = sim.connect()
+    try:
+        results = {}
+        for factor in (2.0, 1 / 3):
+            grip = sim.Grip(position=np.array([0.0, 0.0, half]),
+                            approach=np.array([0.0, 0.0, -1.0]),
+                            closing=np.array([1.0, 0.0, 0.0]), opening=0.06,
+                            squeeze=needed * factor)
+            results[factor] = sim.lift(body, [0, 0, half], [0, 0, 0, 1], jaw, grip, cid=cid)
+    finally:
+        import pybullet as pb
+
+        pb.disconnect(cid)
+    held, weak = results[2.0], results[1 / 3]
+    assert held.result == "held", held
+    assert held.rise == pytest.approx(sim.LIFT_HEIGHT, abs=0.005)
+    assert held.extra["width_closed"] == pytest.approx(2 * half, abs=0.001)
+    assert weak.result == "dropped", weak
