@@ -113,7 +113,16 @@ fn the_rules_reach_the_recorded_agreement_with_people() {
 fn rankings_recomputed_from_the_evidence_match_the_engine_on_every_row() {
     // calibrate relies on it: a factor changes no rule's firing.
     let s = setup();
-    let runs = run_rows(&s.kb, &s.mapping, &s.rows, &s.settings).expect("the rows run");
-    assert_eq!(runs.runs.len(), 476);
-    assert_eq!(runs.mismatches(), 0);
+    for taxonomy in ["cutkosky", "feix"] {
+        if s.kb.taxonomies().get(taxonomy).is_none() {
+            continue;
+        }
+        let settings = Settings {
+            taxonomy: taxonomy.to_string(),
+            ..s.settings.clone()
+        };
+        let runs = run_rows(&s.kb, &s.mapping, &s.rows, &settings).expect("the rows run");
+        assert_eq!(runs.runs.len(), 476);
+        assert_eq!(runs.mismatches(), 0, "in taxonomy {taxonomy}");
+    }
 }

@@ -49,7 +49,7 @@ fn json_has_every_key_scripts_rely_on() {
     let o = run(&["examples/box_wall.grasp", "--format", "json"]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let v = json(&o);
-    assert_eq!(v["schema"], "prehensile.plan/1");
+    assert_eq!(v["schema"], "prehensile.plan/2");
     assert_eq!(v["status"], "ok");
     assert!(v["grasp_type"]["number"].is_u64());
     assert!(
@@ -213,7 +213,74 @@ fn batch_plans_a_folder_in_order_and_reports_bad_files() {
     assert_eq!(lines[1]["status"], "ok");
     assert_eq!(lines[2]["status"], "error");
     assert!(lines[2]["error"].as_str().is_some_and(|e| !e.is_empty()));
-    assert!(stderr(&o).contains("2 planned, 0 with no grasp, 1 failed"));
+    assert!(
+        stderr(&o).contains("3 files: 2 ok, 0 no_grasp, 0 non_prehensile, 1 error"),
+        "{}",
+        stderr(&o)
+    );
+    let _ = std::fs::remove_dir_all(&d);
+}
+
+#[test]
+fn a_hook_a_jaw_cannot_execute_is_non_prehensile_and_exits_1() {
+    // The mug is thicker than the franka opens, so the rules choose a hook by its handle.
+    let o = run(&["examples/mug.grasp", "--hand", "franka", "--format", "json"]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let v = json(&o);
+    assert_eq!(v["status"], "non_prehensile");
+    assert_eq!(v["grasp_type"]["number"], 15);
+    assert!(v["grip"].is_null() && v["moveit"].is_null());
+    assert_eq!(v["non_prehensile"]["mode"], "hook");
+    let reason = v["reason"].as_str().unwrap_or("");
+    assert!(
+        reason.contains("hook") && reason.contains("franka"),
+        "{reason}"
+    );
+    assert!(
+        stderr(&o).contains("non-prehensile, no grip"),
+        "{}",
+        stderr(&o)
+    );
+    let t = run(&["examples/mug.grasp", "--hand", "franka"]);
+    assert_eq!(t.status.code(), Some(1));
+    assert!(
+        stdout(&t).contains("status: non_prehensile"),
+        "{}",
+        stdout(&t)
+    );
+}
+
+#[test]
+fn a_batch_counts_each_status() {
+    let d = scratch("statuses");
+    let list = d.join("problems.txt");
+    std::fs::write(
+        &list,
+        format!(
+            "{}\n{}\n{}\n",
+            repo("tests/data/planner/corner_mu05.grasp").display(),
+            repo("examples/ball.grasp").display(),
+            repo("tests/data/planner/push_jaw.grasp").display()
+        ),
+    )
+    .expect("writes");
+    let o = run(&["--batch", list.to_str().expect("utf-8 path")]);
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
+    let status: Vec<String> = stdout(&o)
+        .lines()
+        .map(|l| {
+            serde_json::from_str::<Value>(l).expect("JSON")["status"]
+                .as_str()
+                .unwrap_or("")
+                .to_string()
+        })
+        .collect();
+    assert_eq!(status, ["no_grasp", "ok", "non_prehensile"]);
+    assert!(
+        stderr(&o).contains("3 files: 1 ok, 1 no_grasp, 1 non_prehensile, 0 error"),
+        "{}",
+        stderr(&o)
+    );
     let _ = std::fs::remove_dir_all(&d);
 }
 

@@ -325,23 +325,136 @@ fn vendored_pybullet_meshes_plan_without_panics() {
         let g = grip(&p);
         assert!(g.width <= 0.085 + 1e-9 && g.force <= g.force_limit, "{f}");
     }
-    // The domino (25.4 x 6.35 x 50.8 mm) is held across its 6.35 mm thickness.
+    // The domino (25.4 x 6.35 x 50.8 mm) rests on its large face, 6.35 mm high: a fingertip
+    // pinch from above across its 25.4 mm width, the fingertips 2 mm above the table, the patch
+    // the 4.35 mm of the pad that meets its sides.
     let d = plan_of("tests/data/planner/domino.grasp");
+    let g = grip(&d);
+    assert!((g.width - 0.0254).abs() < 1e-6, "{}", g.width);
+    assert!(g.approach[2] < -0.99, "{:?}", g.approach);
+    assert_fingertips_above_the_table(g, 0.002);
+    for c in &g.contacts {
+        assert!(
+            (c.point[2] - 0.5 * (0.002 + 0.00635)).abs() < 1e-6,
+            "{:?}",
+            c.point
+        );
+        assert!(
+            (c.area - 0.022 * (0.00635 - 0.002)).abs() < 1e-9,
+            "{}",
+            c.area
+        );
+    }
+}
+
+/// The hand's lowest point stays `clearance` above the support (round-off aside), and the
+/// contacts lie between the fingertips and the pads' centre.
+fn assert_fingertips_above_the_table(g: &Grip, clearance: f64) {
+    let h = g.above_support.expect("a support");
     assert!(
-        (grip(&d).width - 0.00635).abs() < 1e-6,
-        "{}",
-        grip(&d).width
+        (h - clearance).abs() < 1e-6,
+        "the hand {} mm above the table",
+        h * 1e3
     );
+    for c in &g.contacts {
+        assert!(c.point[2] >= clearance - 1e-9, "{:?}", c.point);
+    }
+}
+
+/// A problem written out and planned: an object block's body, the Robotiq-like jaw, a table.
+fn plan_text(name: &str, object: &str) -> Plan {
+    let dir = std::env::temp_dir().join(format!("prehensile-known-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let f = dir.join(format!("{name}.grasp"));
+    std::fs::write(
+        &f,
+        format!(
+            "object {name} {{\n{object}\n}}\n\
+             task lift {{ force: low  dexterity: 20%  sensitivity: 20% }}\n\
+             hand robotiq_2f85\nscene table {{ support: plane(z: 0 mm) }}\n"
+        ),
+    )
+    .expect("writes");
+    let p = plan_file(&f, &kb(), &LoadOptions::default()).unwrap_or_else(|e| panic!("{e}"));
+    let _ = std::fs::remove_file(&f);
+    p
 }
 
 #[test]
-fn the_ycb_cracker_box_is_gripped_across_its_thickness() {
-    let Some(mesh) = [
-        path("../shared/data/meshes/reference/ycb_CrackerBox.obj"),
-        PathBuf::from("/work/shared/data/meshes/reference/ycb_CrackerBox.obj"),
-    ]
-    .into_iter()
-    .find(|p| p.exists()) else {
+fn a_low_block_is_gripped_from_above_with_the_fingertips_clear_of_the_table() {
+    // 60 x 40 x 25 mm on the table (issue 18: "the palm reaches 25.0 mm below the support").
+    // Centred on the centre of mass, the 38 mm pad would go 6.5 mm into the table: it stops
+    // 2 mm above it instead, the patch is the 23 mm of the pad on the sides, g its centre.
+    let p = plan_text(
+        "block",
+        "  shape box(size: [60 mm, 40 mm, 25 mm])\n  mass 100 g\n  material plastic",
+    );
+    assert_eq!(p.status, Status::Ok, "{:?}", p.reason);
+    let g = grip(&p);
+    assert!(g.approach[2] < -1.0 + 1e-9, "{:?}", g.approach);
+    // Across the narrower horizontal side, through the centre of mass.
+    assert!((g.width - 0.04).abs() < 1e-9, "{}", g.width);
+    assert!(g.closing[1].abs() > 1.0 - 1e-9, "{:?}", g.closing);
+    assert_fingertips_above_the_table(g, 0.002);
+    let want = [0.0, 0.0, 0.5 * (0.002 + 0.025)];
+    for (x, w) in g.contact_centre.iter().zip(want) {
+        assert!((x - w).abs() < 1e-9, "g {:?}", g.contact_centre);
+    }
+    // The pads' centre is half a pad above the fingertips.
+    assert!(
+        (g.position[2] - (0.002 + 0.019)).abs() < 1e-9,
+        "{:?}",
+        g.position
+    );
+    for c in &g.contacts {
+        assert!((c.area - 0.022 * 0.023).abs() < 1e-9, "{}", c.area);
+    }
+    assert!(!g.pad_inside_face);
+}
+
+#[test]
+fn parts_lying_flat_get_fingertip_pinches_not_rejections() {
+    // A 20 mm-thick part lying flat, and a box and a cylinder laid down with a pose.
+    for (name, body, thickness) in [
+        (
+            "flat",
+            "  shape box(size: [50 mm, 40 mm, 20 mm])\n  mass 80 g\n  material plastic",
+            0.02,
+        ),
+        (
+            "laid_box",
+            "  shape box(size: [20 mm, 30 mm, 70 mm])\n  mass 60 g\n  material plastic\n  pose rpy(pitch: 90 deg)",
+            0.02,
+        ),
+        (
+            "laid_can",
+            "  shape cylinder(diameter: 30 mm, length: 60 mm)\n  mass 60 g\n  material plastic\n  pose rpy(pitch: 90 deg)",
+            0.03,
+        ),
+    ] {
+        let p = plan_text(name, body);
+        assert_eq!(p.status, Status::Ok, "{name}: {:?}", p.reason);
+        let g = grip(&p);
+        assert!(g.approach[2] < -0.99, "{name}: {:?}", g.approach);
+        assert_fingertips_above_the_table(g, 0.002);
+        // The squeeze acts within the part's height, near its centre of mass.
+        assert!(
+            g.contact_centre[2] < thickness,
+            "{name}: {:?}",
+            g.contact_centre
+        );
+        assert!(
+            g.com_distance < 0.5 * thickness,
+            "{name}: {}",
+            g.com_distance
+        );
+    }
+}
+
+#[test]
+fn the_ycb_cracker_box_standing_is_gripped_from_above_across_its_thickness() {
+    let mesh = path("../shared/data/meshes/reference/ycb_CrackerBox.obj");
+    if !mesh.exists() {
         eprintln!("skipped: the YCB cracker box (../shared/data/meshes/reference) is absent");
         return;
     };
@@ -351,7 +464,7 @@ fn the_ycb_cracker_box_is_gripped_across_its_thickness() {
     std::fs::write(
         &f,
         format!(
-            "object cracker {{\n  mesh \"{}\"\n  scale 1 m\n  mass 450 g\n  material paper\n}}\n\
+            "object cracker {{\n  mesh \"{}\"\n  scale 1 m\n  mass 450 g\n  material paper\n  pose as_given\n}}\n\
              task lift {{ force: low  dexterity: 20%  sensitivity: 20% }}\n\
              hand robotiq_2f85\nscene table {{ support: plane(z: 0 mm) }}\n",
             mesh.display()
@@ -366,6 +479,15 @@ fn the_ycb_cracker_box_is_gripped_across_its_thickness() {
     let g = grip(&p);
     assert!((0.058..0.0725).contains(&g.width), "{}", g.width);
     assert!(g.closing[0].abs() > 0.95, "{:?}", g.closing);
+    // Standing as the file has it (213.5 mm tall), it is taken from above, near the top: the
+    // palm clears the top and the centre of mass hangs below the pads, so gravity has little
+    // lever about the grip (issue 18: the side grip 41 mm off the centre of mass needed 44 N).
+    assert!(g.approach[2] < -0.99, "{:?}", g.approach);
+    let com = p.object.centre_of_mass;
+    let dh = (g.contact_centre[0] - com[0]).hypot(g.contact_centre[1] - com[1]);
+    assert!(dh < 0.03, "{dh}");
+    assert!(g.force < 30.0, "{}", g.force);
+    assert!(g.above_support.is_some_and(|h| h > 0.1));
 }
 
 /// A copy of a shipped test problem with `pose ...` added to its object block, planned.

@@ -79,16 +79,27 @@ proptest! {
                         prop_assert!(c.point[2] >= -1e-9);
                         prop_assert!((dot(&c.normal, &c.normal) - 1.0).abs() < 1e-6);
                     }
+                    // The hand keeps planner.support_clearance (2 mm) above the table.
+                    if let Some(h) = g.above_support {
+                        prop_assert!(h >= 0.002 - 1e-4, "the hand {} mm above the support", h * 1e3);
+                    }
                     let m = a.margins.as_ref().expect("margins with a grip");
                     prop_assert!(m.force_closure && m.epsilon_l1 > 0.0);
                     prop_assert_eq!(a.phases.len(), 4);
                     prop_assert!(a.moveit.is_some());
                 } else {
+                    // Only a person's hold without a grip is an answer.
                     prop_assert!(a.non_prehensile.is_some());
+                    prop_assert_eq!(a.hand.kind.as_str(), "human");
                 }
             }
             Status::NoGrasp => {
                 prop_assert!(a.grip.is_none() && a.reason.is_some());
+            }
+            Status::NonPrehensile => {
+                prop_assert!(a.grip.is_none() && a.reason.is_some());
+                prop_assert!(a.non_prehensile.is_some());
+                prop_assert!(a.hand.kind != "human");
             }
         }
         prop_assert_eq!(

@@ -5,12 +5,14 @@
 //! `--output` (`PATH`'s stem `.taxonomy.svg`, `.views.svg`, `.force_angle.svg`; text stand-ins
 //! only on standard output), or one self-contained HTML page.
 //!
-//! One file: exit 0 with a grasp, 1 with none (status `no_grasp`), 2 on bad input. A batch plans
+//! One file: exit 0 with a grasp, 1 with none (status `no_grasp`, or `non_prehensile`: a hook,
+//! platform or push a robot hand cannot execute), 2 on bad input. A batch plans
 //! every `.grasp` file of a folder (sorted by name), or every file a list names (one path a line,
 //! relative to the list's folder; blank lines and `#` comments skipped), on all cores, and
 //! writes one JSON line per file in input order; a file that fails gives a line with status
-//! `error` and its message, and the rest go on. Exit 2 if any file failed, else 1 if any has no
-//! grasp, else 0. A progress bar goes to stderr when it is a terminal.
+//! `error` and its message, and the rest go on; the counts per status go to stderr. Exit 2 if any
+//! file failed, else 1 if any has no grasp (or only a non-prehensile hold), else 0. A progress
+//! bar goes to stderr when it is a terminal.
 
 use std::io::{IsTerminal, Write};
 use std::path::{Path, PathBuf};
@@ -150,18 +152,19 @@ pub fn run(args: PlanArgs) -> Outcome {
     plan_outcome(&p)
 }
 
-/// Exit 0 with a grasp, 1 (and the reason on stderr) without.
+/// Exit 0 with a grasp, 1 (and the reason on stderr) without: no grasp, or a non-prehensile
+/// hold the hand cannot execute (like no grasp, a finding about the problem, not bad input).
 fn plan_outcome(p: &crate::planner::Plan) -> Outcome {
-    match p.status {
-        Status::Ok => Outcome::Success,
-        Status::NoGrasp => {
-            eprintln!(
-                "prehensile plan: no grasp: {}",
-                p.reason.as_deref().unwrap_or("no grip was found")
-            );
-            Outcome::Findings
-        }
-    }
+    let what = match p.status {
+        Status::Ok => return Outcome::Success,
+        Status::NoGrasp => "no grasp",
+        Status::NonPrehensile => "non-prehensile, no grip",
+    };
+    eprintln!(
+        "prehensile plan: {what}: {}",
+        p.reason.as_deref().unwrap_or("no grip was found")
+    );
+    Outcome::Findings
 }
 
 /// The files of a batch: a folder's .grasp files by name, or the lines of a list file.
@@ -248,28 +251,27 @@ fn run_batch(
         b.finish_and_clear();
     }
     let mut text = String::new();
-    let (mut errors, mut none) = (0usize, 0usize);
+    let (mut ok, mut none, mut hold, mut errors) = (0usize, 0usize, 0usize, 0usize);
     for (line, status) in &lines {
         text.push_str(line);
         text.push('\n');
         match status {
             None => errors += 1,
+            Some(Status::Ok) => ok += 1,
             Some(Status::NoGrasp) => none += 1,
-            Some(Status::Ok) => {}
+            Some(Status::NonPrehensile) => hold += 1,
         }
     }
     if let Err(e) = write_out(output, &text) {
         return super::input_error("plan", e);
     }
     eprintln!(
-        "prehensile plan: {} planned, {} with no grasp, {} failed",
-        lines.len() - errors - none,
-        none,
-        errors
+        "prehensile plan: {} files: {ok} ok, {none} no_grasp, {hold} non_prehensile, {errors} error",
+        lines.len()
     );
     if errors > 0 {
         Outcome::InputError
-    } else if none > 0 {
+    } else if none + hold > 0 {
         Outcome::Findings
     } else {
         Outcome::Success

@@ -276,7 +276,7 @@ pub fn rule_table(
         let suggestions = rule
             .supports
             .iter()
-            .filter(|s| *s.node.taxonomy == *structure.taxonomy)
+            .filter(|s| super::feix::COMPARABLE_TAXONOMIES.contains(&&*s.node.taxonomy))
             .map(|s| {
                 let node = format!("{}.{}", s.node.taxonomy, s.node.node);
                 let leaves = structure.feix_under(&node);

@@ -180,15 +180,16 @@ impl Structure {
             .collect();
         let mut params = Vec::new();
         let mut subtree = BTreeMap::new();
+        // Every taxonomy's constants: evidence on a node of another taxonomy counts where a node
+        // maps to it (`cutkosky: cutkosky.tripod` in feix.tax).
         for rule in kb.program().rules() {
             for (index, s) in rule.supports.iter().enumerate() {
-                if *s.node.taxonomy != *taxonomy {
-                    continue;
-                }
                 let key = format!("{}.{}", s.node.taxonomy, s.node.node);
-                subtree
-                    .entry(key.clone())
-                    .or_insert_with(|| feix_under(tax, taxonomy, &s.node.node));
+                if let Some(t) = kb.taxonomies().get(&s.node.taxonomy) {
+                    subtree
+                        .entry(key.clone())
+                        .or_insert_with(|| feix_under(t, &s.node.taxonomy, &s.node.node));
+                }
                 if let Some(value) = s.cf {
                     params.push(Param {
                         rule: rule.name.to_string(),

@@ -45,8 +45,14 @@ pub struct PairCandidate {
     pub width: f64,
     /// Angle between the two contact planes (rad).
     pub psi: f64,
-    /// The grip point g (model frame).
+    /// The grip point g (model frame): the centre of the contact patch, where the squeeze acts.
     pub point: Point3<f64>,
+    /// The pads' centre, midway between them: the gripper frame's origin (model frame). The pad
+    /// may meet the faces anywhere along its length, so this lies on the line through g along the
+    /// approach, behind g when the fingertips stop short (of the support, or of a palm that would
+    /// meet the object); it equals g until a depth is chosen
+    /// ([`super::two_finger`]).
+    pub pad_centre: Point3<f64>,
     /// The pad keeps its margin inside the faces' overlap (face pairs; true for antipodal).
     pub margin_met: bool,
     /// Contacts a and b (model frame) and their inward unit normals.
@@ -162,6 +168,7 @@ pub fn pairs(
             width: (cb - ca).norm(),
             psi: fp.psi,
             point: g.point,
+            pad_centre: g.point,
             margin_met: g.margin_met,
             contacts: [ca, cb],
             normals: [-fa.normal, -fb.normal],
@@ -205,6 +212,7 @@ pub fn pairs(
                 width: a.width,
                 psi: (-a.n1.dot(&a.n2)).clamp(-1.0, 1.0).acos(),
                 point: a.centre(),
+                pad_centre: a.centre(),
                 margin_met: true,
                 contacts: [a.p1, a.p2],
                 normals: [-a.n1, -a.n2],
@@ -230,4 +238,129 @@ pub fn approaches(closing: &Vector3<f64>) -> Result<Vec<Vector3<f64>>, PlanError
         &-Vector3::z(),
         APPROACH_DIRECTIONS,
     )?)
+}
+
+/// The fraction of a pad's area a grip's contact patch must cover at least: a tenth, the same
+/// share below which a facet is too small to carry a pad
+/// ([`crate::geometry::min_pad_facet_area`]).
+pub const MIN_PATCH_FRACTION: f64 = 0.1;
+
+/// Where a pad meets a face pair: the part of the pad rectangle that lies on the faces'
+/// overlap.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct Patch {
+    /// Area (m^2).
+    pub area: f64,
+    /// Extent along the approach (projected on the mid-plane) and across it (m).
+    pub extent_along: f64,
+    pub extent_across: f64,
+    /// Centroid, on the pair's mid-plane (model frame): where the squeeze acts.
+    pub centroid: Point3<f64>,
+}
+
+impl Patch {
+    /// (area, the smaller extent, the equivalent radius sqrt(A / pi)): what slip, twist and the
+    /// soft-finger quality read.
+    pub fn measures(&self) -> (f64, f64, f64) {
+        (
+            self.area,
+            self.extent_along.min(self.extent_across),
+            (self.area / std::f64::consts::PI).sqrt(),
+        )
+    }
+}
+
+/// The contact patch of a pad of `pad` = [width, length] centred at `centre`, its length along
+/// `approach`, on face pair `fp`: the pad rectangle, projected along the closing direction on
+/// the mid-plane, clipped to the overlap (Sutherland-Hodgman, exact for a convex window). `None`
+/// when the pad misses the overlap. The overlap's holes, which the pair does not keep, count as
+/// covered.
+pub fn face_patch(
+    fp: &FacePair,
+    centre: &Point3<f64>,
+    approach: &Vector3<f64>,
+    pad: [f64; 2],
+) -> Option<Patch> {
+    let n = fp.closing;
+    let along = (approach - n * n.dot(approach)).try_normalize(1e-9)?;
+    let across = n.cross(&along);
+    let origin = centre - n * n.dot(&(centre - fp.overlap_centroid));
+    let (hw, hl) = (0.5 * pad[0].max(0.0), 0.5 * pad[1].max(0.0));
+    let mut area = 0.0;
+    let (mut mu, mut mv) = (0.0, 0.0);
+    let (mut lo, mut hi) = ([f64::INFINITY; 2], [f64::NEG_INFINITY; 2]);
+    for ring in &fp.overlap {
+        let local: Vec<(f64, f64)> = ring
+            .iter()
+            .map(|p| {
+                let d = p - origin;
+                (d.dot(&across), d.dot(&along))
+            })
+            .collect();
+        let clipped = clip_to_rect(&local, hw, hl);
+        let (a, cu, cv) = ring_moments(&clipped);
+        // Rings of either winding add their area.
+        let s = if a < 0.0 { -1.0 } else { 1.0 };
+        area += s * a;
+        mu += s * cu;
+        mv += s * cv;
+        for &(u, v) in &clipped {
+            lo = [lo[0].min(u), lo[1].min(v)];
+            hi = [hi[0].max(u), hi[1].max(v)];
+        }
+    }
+    if !(area.is_finite() && area > 0.0) {
+        return None;
+    }
+    Some(Patch {
+        area,
+        extent_along: hi[1] - lo[1],
+        extent_across: hi[0] - lo[0],
+        centroid: origin + across * (mu / area) + along * (mv / area),
+    })
+}
+
+/// Clips a ring (open or closed) to the rectangle |u| <= hw, |v| <= hl.
+fn clip_to_rect(ring: &[(f64, f64)], hw: f64, hl: f64) -> Vec<(f64, f64)> {
+    let mut pts: Vec<(f64, f64)> = ring.to_vec();
+    if pts.len() > 1 && pts.first() == pts.last() {
+        pts.pop();
+    }
+    // Each edge of the window as (axis, sign, bound): keep points with sign * coord <= bound.
+    for (axis, sign, bound) in [(0, 1.0, hw), (0, -1.0, hw), (1, 1.0, hl), (1, -1.0, hl)] {
+        if pts.is_empty() {
+            break;
+        }
+        let coord = |p: &(f64, f64)| sign * if axis == 0 { p.0 } else { p.1 };
+        let mut out = Vec::with_capacity(pts.len() + 4);
+        for i in 0..pts.len() {
+            let cur = pts[i];
+            let prev = pts[(i + pts.len() - 1) % pts.len()];
+            let (cin, pin) = (coord(&cur) <= bound, coord(&prev) <= bound);
+            if cin != pin {
+                let (dc, dp) = (coord(&cur) - bound, coord(&prev) - bound);
+                let t = dp / (dp - dc);
+                out.push((prev.0 + t * (cur.0 - prev.0), prev.1 + t * (cur.1 - prev.1)));
+            }
+            if cin {
+                out.push(cur);
+            }
+        }
+        pts = out;
+    }
+    pts
+}
+
+/// Signed area of a ring and its first moments (area times the centroid's u and v).
+fn ring_moments(ring: &[(f64, f64)]) -> (f64, f64, f64) {
+    let n = ring.len();
+    let (mut a, mut cu, mut cv) = (0.0, 0.0, 0.0);
+    for i in 0..n {
+        let (p, q) = (ring[i], ring[(i + 1) % n]);
+        let cross = p.0 * q.1 - q.0 * p.1;
+        a += cross;
+        cu += (p.0 + q.0) * cross;
+        cv += (p.1 + q.1) * cross;
+    }
+    (0.5 * a, cu / 6.0, cv / 6.0)
 }

@@ -129,14 +129,15 @@ pub struct Blocked {
     pub depth: f64,
 }
 
-/// Why the hand cannot stand at a grip pose, if it cannot. The palm's depth (a contact query,
-/// costly on a large mesh) is measured only when `palm_depth` asks for it.
+/// Why the hand cannot stand at a grip pose, if it cannot. `support` is the support plane's
+/// height in the model frame and the clearance the hand keeps above it. The palm's depth (a
+/// contact query, costly on a large mesh) is measured only when `palm_depth` asks for it.
 pub fn at_grip(
     model: &ObjectModel,
     jaw: &ParallelJaw,
     pose: &GripPose,
     clearance: f64,
-    support_in_model: Option<f64>,
+    support: Option<(f64, f64)>,
     palm_depth: bool,
 ) -> Result<Option<Blocked>, PlanError> {
     let parts = interfering_parts(model, jaw, pose, clearance)?;
@@ -165,38 +166,84 @@ pub fn at_grip(
             depth,
         }));
     }
-    if let Some(z0) = support_in_model {
-        let mut lowest = f64::INFINITY;
-        let mut part = GripperPart::Palm;
-        for b in jaw.boxes(pose, clearance)? {
-            let h = b.half_extents;
-            for i in 0..8 {
-                let c = Point3::new(
-                    if i & 1 == 0 { -h.x } else { h.x },
-                    if i & 2 == 0 { -h.y } else { h.y },
-                    if i & 4 == 0 { -h.z } else { h.z },
-                );
-                let z = (b.pose * c).z;
-                if z < lowest {
-                    lowest = z;
-                    part = b.part;
-                }
-            }
-        }
-        // A pad may rest on the support's surface; anything deeper is below it.
-        if lowest < z0 - 1e-4 {
-            return Ok(Some(Blocked {
-                reason: Reason::SupportCollision,
-                detail: format!(
+    if let Some((z0, keep)) = support {
+        let (lowest, part) = lowest_point(jaw, pose)?;
+        // Round-off aside, the hand keeps the clearance; a pad may rest on the support only
+        // when the clearance is 0.
+        if lowest < z0 + keep - 1e-4 {
+            let detail = if lowest < z0 {
+                format!(
                     "{} reaches {:.1} mm below the support",
                     part_name(part),
                     (z0 - lowest) * 1e3
-                ),
-                depth: z0 - lowest,
+                )
+            } else {
+                format!(
+                    "{} comes within {:.1} mm of the support; planner.support_clearance is {:.1} mm",
+                    part_name(part),
+                    (lowest - z0) * 1e3,
+                    keep * 1e3
+                )
+            };
+            return Ok(Some(Blocked {
+                reason: Reason::SupportCollision,
+                detail,
+                depth: z0 + keep - lowest,
             }));
         }
     }
     Ok(None)
+}
+
+/// The lowest point (model frame z) of the hand's boxes at `pose`, and the part it belongs to.
+pub fn lowest_point(jaw: &ParallelJaw, pose: &GripPose) -> Result<(f64, GripperPart), PlanError> {
+    let mut lowest = f64::INFINITY;
+    let mut part = GripperPart::Palm;
+    for b in jaw.boxes(pose, 0.0)? {
+        let h = b.half_extents;
+        for i in 0..8 {
+            let c = Point3::new(
+                if i & 1 == 0 { -h.x } else { h.x },
+                if i & 2 == 0 { -h.y } else { h.y },
+                if i & 4 == 0 { -h.z } else { h.z },
+            );
+            let z = (b.pose * c).z;
+            if z < lowest {
+                lowest = z;
+                part = b.part;
+            }
+        }
+    }
+    Ok((lowest, part))
+}
+
+/// How far the hand must move back along -v_a from `pose` so that its lowest point stays
+/// `keep` above the support at height `z0` (model frame): `Ok(0)` when it already does, `Err`
+/// with the reason when moving back does not raise it enough to matter (an approach from the
+/// side or from below, which only a different approach can cure).
+pub fn support_shift(
+    jaw: &ParallelJaw,
+    pose: &GripPose,
+    z0: f64,
+    keep: f64,
+) -> Result<Result<f64, String>, PlanError> {
+    let (lowest, part) = lowest_point(jaw, pose)?;
+    let needed = z0 + keep - lowest;
+    if needed <= 0.0 {
+        return Ok(Ok(0.0));
+    }
+    // Each metre back raises the hand by -v_a.z; below a twentieth (an approach within 3 deg of
+    // the horizontal) the shift would leave the faces long before it cleared the support.
+    let rise = -pose.approach.normalize().z;
+    if !(rise >= 0.05) {
+        return Ok(Err(format!(
+            "{} reaches {:.1} mm below the fingertip clearance ({:.1} mm above the support), and this approach does not come from above",
+            part_name(part),
+            needed * 1e3,
+            keep * 1e3
+        )));
+    }
+    Ok(Ok(needed / rise))
 }
 
 fn part_name(p: GripperPart) -> &'static str {

@@ -49,7 +49,7 @@ pub use result::{Plan, SCHEMA, Status};
 
 use collision::Placement;
 use evaluate::Context;
-use realise::{Kind, Strategy};
+use realise::Kind;
 use result::{
     CandidateCounts, GraspType, GripperTranslation, HandSummary, MoveitGrasp, NonPrehensile,
     ObjectSummary, Phase, Pose, Posture, RealisationInfo, Settings, TaskSummary,
@@ -208,7 +208,7 @@ pub fn plan_with(
         non_prehensile(
             &mut plan,
             problem,
-            &strategy,
+            &hand,
             &load,
             &params,
             force_limit,
@@ -252,6 +252,7 @@ pub fn plan_with(
         force_limit,
         min_epsilon: params.min_epsilon,
         standoff: params.standoff,
+        support_clearance: params.support_clearance,
         placement: &placement,
         scene: &scene,
     };
@@ -427,11 +428,14 @@ fn moveit(grip: &result::Grip, score: &result::Score, standoff: f64, lift: bool)
     }
 }
 
-/// A hook, platform or push: no squeeze, the force the one contact carries.
+/// A hook, platform or push: no squeeze, the force the one contact carries. Only the human
+/// hand's hold is an answer (`ok`): a person hooks a bag or carries a tray on the flat hand. A
+/// robot hand gets status `non_prehensile`: the planner models no handle to hook and no flat
+/// hand to carry on, and plans no push path, so there is no grip for it to execute.
 fn non_prehensile(
     plan: &mut Plan,
     problem: &Problem,
-    strategy: &Strategy,
+    hand: &HandModel,
     load: &LoadModel,
     params: &PlannerParams,
     force_limit: f64,
@@ -478,14 +482,29 @@ fn non_prehensile(
             "carry the part on the flat hand under its centre of mass: {force:.1} N upwards"
         ),
     };
-    let ok = force <= force_limit;
-    plan.status = if ok { Status::Ok } else { Status::NoGrasp };
-    if !ok {
+    let person = hand.kind == "human";
+    if force > force_limit {
+        plan.status = Status::NoGrasp;
+    } else if person {
+        plan.status = Status::Ok;
+    } else {
+        plan.status = Status::NonPrehensile;
+        let why = match mode {
+            "hook" => {
+                "the handle's place is not modelled, so its fingers cannot be planned under it"
+            }
+            "platform" => "it has no flat hand to slide under the part",
+            _ => "the planner plans no push path",
+        };
+        plan.reason = Some(format!(
+            "the rules chose a {mode} (Cutkosky #15, non-prehensile); {} is a {} hand and {why}: there is no grip to execute",
+            hand.name,
+            hand.kind.replace('_', " ")
+        ));
         plan.reason = Some(format!(
             "a {mode} needs {force:.1} N; the hand may apply {force_limit:.1} N"
         ));
     }
-    let _ = strategy;
     let vf = |s: &str| s.to_string();
     plan.phases = vec![
         Phase::Approach {

@@ -16,19 +16,35 @@ use crate::mechanics::slip::{RotationalGrip, TranslationalGrip, Twist};
 use super::filters::Reason;
 
 /// The schema's name and version, the first key of every plan.
-pub const SCHEMA: &str = "prehensile.plan/1";
+pub const SCHEMA: &str = "prehensile.plan/2";
 
 /// Whether a grasp was found.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Status {
-    /// A grasp type was chosen and realised (a grip, or a non-prehensile hold).
+    /// A grasp type was chosen and realised: a grip the hand can execute, or a non-prehensile
+    /// hold by the human hand (a person hooks a bag, carries a tray on the flat hand).
     Ok,
     /// No grasp: no grasp type was realisable, or no candidate grip survived (see `rejected`).
     NoGrasp,
 }
 
 /// Everything the planner concluded about one problem.
+    /// The rules chose a non-prehensile grasp (a hook, platform or push, Cutkosky #15) for a
+    /// robot hand: the hold is described (`non_prehensile`), but there is no grip for the hand
+    /// to execute (a handle's place is not modelled, a jaw has no flat hand to carry on).
+    NonPrehensile,
+}
+
+impl Status {
+    /// The JSON name.
+    pub fn name(self) -> &'static str {
+        match self {
+            Status::Ok => "ok",
+            Status::NoGrasp => "no_grasp",
+            Status::NonPrehensile => "non_prehensile",
+        }
+    }
 #[derive(Clone, Debug, Serialize)]
 pub struct Plan {
     pub schema: &'static str,
@@ -220,7 +236,9 @@ pub struct Grip {
     /// Candidate number (stable for one input).
     pub candidate: usize,
     pub source: Source,
-    /// g: the grip point, midway between the pads (world frame).
+    /// The gripper frame's origin: midway between the pads' centres (world frame). The pads
+    /// meet the part anywhere along their length, so this may lie behind the grip point g along
+    /// the approach (three contacts: the triple's centre).
     pub position: [f64; 3],
     /// v_a: unit approach direction, from the palm towards the fingertips.
     pub approach: [f64; 3],
@@ -243,6 +261,12 @@ pub struct Grip {
     /// Step 1.3: the pad keeps half its width from the overlap's edge.
     pub pad_inside_face: bool,
 }
+    /// g: the grip point, the centre of the contact patches midway between the pads, where the
+    /// squeeze acts and the mechanics is computed (world frame).
+    pub contact_centre: [f64; 3],
+    /// How far the hand's lowest point stays above the support at the grip (m; null without a
+    /// support).
+    pub above_support: Option<f64>,
 
 /// Every margin of a grip, with the inputs behind it.
 #[derive(Clone, Debug, Serialize)]

@@ -6,7 +6,7 @@ use crate::engine::{Choice, Name, NodeRef, Realisation};
 use crate::geometry::{GripPose, ParallelJaw};
 use crate::mechanics::force_angle::Rotation;
 
-use super::candidates::PairCandidate;
+use super::candidates::{self, PairCandidate};
 use super::collision::reach_shift;
 use super::evaluate::{Context, EpsilonMemory, epsilon_bound, epsilon_l1_of};
 use super::filters::{Reason, Tally};
@@ -288,6 +288,7 @@ fn antipodal(w: f64, tilt: f64) -> PairCandidate {
         margin_met: true,
         contacts: [
             Point3::new(-w / 2.0, 0.0, 0.0),
+        pad_centre: Point3::origin(),
             Point3::new(w / 2.0, 0.0, 0.0),
         ],
         normals: [Vector3::new(c, s, 0.0), Vector3::new(-c, s, 0.0)],
@@ -374,4 +375,128 @@ fn force_angles_follow_fearing_on_tilted_faces() {
         panic!("fourth phase is the stable grasp");
     };
     assert_eq!(*total_force, 20.0);
+}
+
+/// The face pair of a 60 x 40 x 25 mm box primitive across its 40 mm (closing along y).
+fn block_pair() -> crate::geometry::FacePair {
+    use crate::geometry::{FacePairParams, MassSpec, ObjectModel, Primitive, gripper_face_pairs};
+    let model = ObjectModel::from_primitive(
+        Primitive::Box {
+            size: [0.06, 0.04, 0.025],
+        },
+        MassSpec::Mass(0.1),
+    )
+    .expect("box");
+    let params = FacePairParams {
+        max_angle: 0.1,
+        min_width: 0.0,
+        max_width: 0.045,
+        min_overlap_area: 0.0,
+        min_facet_area: 0.0,
+    };
+    let (_, search) = gripper_face_pairs(&model, 1e-3, [0.022, 0.038], &params).expect("pairs");
+    let pair = search
+        .pairs
+        .into_iter()
+        .find(|p| p.closing.y.abs() > 1.0 - 1e-9)
+        .expect("the 40 mm pair");
+    assert!((pair.width - 0.04).abs() < 1e-12);
+    pair
+}
+
+#[test]
+fn a_pad_patch_is_the_part_of_the_pad_on_the_faces_with_its_centroid() {
+    // The overlap comes from polygon booleans: its corners carry round-off of about 1e-11 m.
+    let fp = block_pair();
+    let down = -Vector3::z();
+    let pad = [0.022, 0.038];
+    // Centred on the box's centre the 38 mm pad overhangs its 25 mm height: 22 x 25 mm, centred.
+    let mid = candidates::face_patch(&fp, &Point3::origin(), &down, pad).expect("a patch");
+    assert!((mid.area - 0.022 * 0.025).abs() < 1e-9, "{}", mid.area);
+    assert!((mid.extent_along - 0.025).abs() < 1e-9, "{:?}", mid);
+    assert!((mid.extent_across - 0.022).abs() < 1e-9);
+    assert!(mid.centroid.coords.norm() < 1e-9, "{:?}", mid.centroid);
+    // Raised so that its tip is 2 mm above the bottom (z = -12.5 mm): the pad spans -10.5 .. 27.5
+    // mm, the faces -10.5 .. 12.5 mm; the centroid halfway, at 1 mm.
+    let centre = Point3::new(0.0, 0.0, -0.0125 + 0.002 + 0.019);
+    let tip = candidates::face_patch(&fp, &centre, &down, pad).expect("a patch");
+    assert!((tip.area - 0.022 * 0.023).abs() < 1e-9, "{}", tip.area);
+    assert!((tip.centroid.z - 0.001).abs() < 1e-9, "{:?}", tip.centroid);
+    assert!(tip.centroid.y.abs() < 1e-9 && tip.centroid.x.abs() < 1e-9);
+    let (area, extent, radius) = tip.measures();
+    assert!((area - tip.area).abs() < 1e-15 && (extent - 0.022).abs() < 1e-9);
+    assert!((radius - (tip.area / std::f64::consts::PI).sqrt()).abs() < 1e-15);
+    // Moved off along x past the 60 mm face's end: 6 mm of the pad's width remain.
+    let side = Point3::new(0.03 + 0.005, 0.0, 0.0);
+    let edge = candidates::face_patch(&fp, &side, &down, pad).expect("a patch");
+    assert!(
+        (edge.extent_across - 0.006).abs() < 1e-9,
+        "{}",
+        edge.extent_across
+    );
+    assert!(
+        (edge.centroid.x - 0.027).abs() < 1e-9,
+        "{:?}",
+        edge.centroid
+    );
+    // Wholly off the faces: no patch.
+    let off = Point3::new(0.0, 0.0, 0.0125 + 0.02);
+    assert!(candidates::face_patch(&fp, &off, &down, pad).is_none());
+}
+
+#[test]
+fn the_support_shift_raises_the_fingertips_to_the_clearance_or_says_it_cannot() {
+    use super::collision::{lowest_point, support_shift};
+    let jaw = ParallelJaw {
+        finger_width: 0.022,
+        finger_length: 0.06,
+        finger_thickness: 0.012,
+        pad_width: 0.022,
+        pad_length: 0.038,
+        palm: [0.075, 0.05, 0.1],
+        max_opening: 0.085,
+    };
+    let pose = |approach: Vector3<f64>| GripPose {
+        point: Point3::new(0.0, 0.0, 0.0125),
+        approach,
+        closing: Vector3::y(),
+        opening: 0.04,
+    };
+    // From above the fingertips are half a pad below g: 6.5 mm under the table at z = 0.
+    let down = pose(-Vector3::z());
+    let (low, _) = lowest_point(&jaw, &down).expect("boxes");
+    assert!((low - (0.0125 - 0.019)).abs() < 1e-12, "{low}");
+    let s = support_shift(&jaw, &down, 0.0, 0.002)
+        .expect("boxes")
+        .expect("from above");
+    assert!((s - 0.0085).abs() < 1e-12, "{s}");
+    let s0 = support_shift(&jaw, &down, 0.0, 0.0)
+        .expect("boxes")
+        .expect("from above");
+    assert!((s0 - 0.0065).abs() < 1e-12, "{s0}");
+    // Tilted 45 deg, each millimetre back raises the hand by 0.707 mm.
+    let tilted = pose(Vector3::new(0.0, 0.0, -1.0) + Vector3::x());
+    let (low45, _) = lowest_point(&jaw, &tilted).expect("boxes");
+    let s45 = support_shift(&jaw, &tilted, 0.0, 0.002)
+        .expect("boxes")
+        .expect("from above");
+    assert!(
+        (s45 * 0.5f64.sqrt() - (0.002 - low45)).abs() < 1e-12,
+        "{s45}"
+    );
+    // From the side nothing raises it: refused with the reason.
+    let side = pose(Vector3::x());
+    let e = support_shift(&jaw, &side, 0.0, 0.002)
+        .expect("boxes")
+        .expect_err("a side approach");
+    assert!(e.contains("does not come from above"), "{e}");
+    // Already clear: no shift.
+    let high = GripPose {
+        point: Point3::new(0.0, 0.0, 0.1),
+        ..down
+    };
+    assert_eq!(
+        support_shift(&jaw, &high, 0.0, 0.002).expect("boxes"),
+        Ok(0.0)
+    );
 }

@@ -4,7 +4,7 @@ use std::fmt::Write as _;
 
 use crate::units::format_number;
 
-use super::result::{Grip, Margins, Phase, Plan, Score, Status};
+use super::result::{Grip, Margins, Phase, Plan, Score};
 use super::two_finger::source_name;
 
 fn mm(v: f64) -> String {
@@ -69,8 +69,20 @@ fn grip_lines(s: &mut String, g: &Grip, indent: &str) {
         article(source_name(g.source)),
         source_name(g.source),
         g.candidate,
-        point_mm(&g.position)
+        point_mm(&g.contact_centre)
     );
+    let moved = (0..3).any(|k| (g.position[k] - g.contact_centre[k]).abs() > 1e-6);
+    let above = g
+        .above_support
+        .map(|h| format!(", the hand's lowest point {} above the support", mm(h)));
+    if moved || above.is_some() {
+        let _ = writeln!(
+            s,
+            "{indent}pads centred at {}{}",
+            point_mm(&g.position),
+            above.unwrap_or_default()
+        );
+    }
     let _ = writeln!(
         s,
         "{indent}approach v_a = {}, closing v_o = {}",
@@ -243,14 +255,7 @@ pub fn render(plan: &Plan, opts: &TextOptions) -> String {
         plan.hand.name,
         plan.hand.kind
     );
-    let _ = writeln!(
-        s,
-        "status: {}",
-        match plan.status {
-            Status::Ok => "ok",
-            Status::NoGrasp => "no_grasp",
-        }
-    );
+    let _ = writeln!(s, "status: {}", plan.status.name());
     if let Some(r) = &plan.reason {
         let _ = writeln!(s, "reason: {r}");
     }

@@ -359,6 +359,10 @@ pub fn search(inp: &Inputs<'_>, tally: &mut Tally) -> Result<Outcome, PlanError>
                     safety_achieved: (tg.per_jaw > 0.0)
                         .then(|| inp.ctx.safety * f.force / tg.per_jaw),
                 });
+            contact_centre: world(&t.centre),
+            // Three fingertips are checked against the support by their contacts' height, not
+            // by a hand model.
+            above_support: None,
         let margins = Margins {
             translational,
             rotational: None,

@@ -30,11 +30,18 @@ pub const REACH_TRIES: usize = 3;
 /// estimated.
 pub const REACH_SAMPLES: usize = 2048;
 
-/// The candidate with its grip point moved `shift` back along -v_a, or why it cannot be: on
-/// faces the pad must still rest on a quarter of its area on the overlap; on a curved surface
-/// the jaw's line through the new point must meet the surface within both friction cones and
-/// the opening.
-fn slide(
+/// Depths tried for each pair and approach: the deepest the support and the palm allow, then
+/// each a quarter of the pad's length shallower (a finger that meets the part lower down may
+/// clear it higher up), while enough of the pad stays on the faces.
+pub const DEPTHS: usize = 3;
+
+/// The candidate with its pads moved `shift` back along -v_a from the pair's grip point, or why
+/// it cannot be. On faces the pad meets the faces' overlap anywhere along its length: the patch
+/// is the part of the pad on the overlap, at least [`candidates::MIN_PATCH_FRACTION`] of the
+/// pad, and the grip point g its centroid. On a curved surface the contact stays where it is
+/// while it stays on the pad; beyond that the jaw's line through the moved point must meet the
+/// surface within both friction cones and the opening.
+fn place(
     inp: &Inputs<'_>,
     set: &PairSet,
     pair: &PairCandidate,
@@ -42,38 +49,46 @@ fn slide(
     shift: f64,
 ) -> Result<PairCandidate, String> {
     let pad = inp.strategy.pad;
-    let g = pair.point - approach * shift;
-    let beyond = || {
-        format!(
-            "the palm needs g {:.1} mm further out, beyond the faces",
-            shift * 1e3
-        )
-    };
+    let centre = pair.point - approach * shift;
     match pair.face.and_then(|i| set.faces.get(i)) {
         Some(fp) => {
             let pad_area = pad[0] * pad[1];
-            let covered = fp.pad_contact(&g, approach, pad[0], pad[1]).area;
-            if covered < 0.25 * pad_area {
-                return Err(beyond());
-            }
+            let short = || {
+                format!(
+                    "with the pads {:.1} mm back from g, less than a tenth of a pad rests on the faces",
+                    shift * 1e3
+                )
+            };
+            let patch = candidates::face_patch(fp, &centre, approach, pad)
+                .filter(|p| p.area >= candidates::MIN_PATCH_FRACTION * pad_area)
+                .ok_or_else(short)?;
             let (Some(fa), Some(fb)) = (set.facets.get(fp.facet_a), set.facets.get(fp.facet_b))
             else {
-                return Err(beyond());
+                return Err(short());
             };
-            let (ca, cb) = fp.contacts_at(&g, fa, fb).ok_or_else(beyond)?;
+            let (ca, cb) = fp.contacts_at(&patch.centroid, fa, fb).ok_or_else(short)?;
             Ok(PairCandidate {
-                point: g,
+                point: patch.centroid,
+                pad_centre: centre,
                 contacts: [ca, cb],
                 width: (cb - ca).norm(),
-                margin_met: covered >= pad_area * (1.0 - 1e-9),
+                margin_met: patch.area >= pad_area * (1.0 - 1e-9),
                 ..pair.clone()
             })
         }
         None => {
+            let slack = (0.5 * pad[1] - pair.curved_patch.unwrap_or(0.0)).max(0.0);
+            if shift <= slack {
+                return Ok(PairCandidate {
+                    pad_centre: centre,
+                    ..pair.clone()
+                });
+            }
+            let g = pair.point - approach * (shift - slack);
             let miss = || {
                 format!(
-                    "moved {:.1} mm back for the palm, the jaw's line leaves the part or its friction cones",
-                    shift * 1e3
+                    "moved {:.1} mm back, the jaw's line leaves the part or its friction cones",
+                    (shift - slack) * 1e3
                 )
             };
             let a = antipodal_through(inp.model, &g, &pair.closing).ok_or_else(miss)?;
@@ -87,6 +102,7 @@ fn slide(
             }
             Ok(PairCandidate {
                 point: a.centre(),
+                pad_centre: a.centre() - approach * slack,
                 contacts: [a.p1, a.p2],
                 normals: [-a.n1, -a.n2],
                 width: a.width,
@@ -99,6 +115,33 @@ fn slide(
                 ..pair.clone()
             })
         }
+    }
+}
+
+/// The contact patch of a placed candidate: (area, smaller extent, equivalent radius).
+fn patch_of(
+    inp: &Inputs<'_>,
+    set: &PairSet,
+    cand: &PairCandidate,
+    approach: &Vector3<f64>,
+) -> Option<(f64, f64, f64)> {
+    match (cand.curved_patch, cand.face.and_then(|i| set.faces.get(i))) {
+        (Some(a), _) => Some((std::f64::consts::PI * a * a, 2.0 * a, a)),
+        (None, Some(fp)) => {
+            candidates::face_patch(fp, &cand.pad_centre, approach, inp.strategy.pad)
+                .map(|p| p.measures())
+        }
+        (None, None) => None,
+    }
+}
+
+/// The gripper pose of a placed candidate: the frame at the pads' centre.
+fn pose_of(cand: &PairCandidate, approach: &Vector3<f64>) -> GripPose {
+    GripPose {
+        point: cand.pad_centre,
+        approach: *approach,
+        closing: cand.closing,
+        opening: cand.width,
     }
 }
 
@@ -131,6 +174,8 @@ pub struct Inputs<'a> {
     pub force_limit: f64,
     pub min_epsilon: Option<f64>,
     pub standoff: f64,
+    /// planner.support_clearance: the hand's lowest point stays this far above the support.
+    pub support_clearance: f64,
     pub placement: &'a Placement,
     pub scene: &'a Scene,
 }
@@ -189,8 +234,7 @@ fn assess(
     cand: &PairCandidate,
     approach: &Vector3<f64>,
 ) -> Result<(Evaluation, Score), (Reason, String)> {
-    let face = cand.face.and_then(|i| set.faces.get(i));
-    let Some(patch) = evaluate::patch(cand, face, approach, inp.strategy.pad) else {
+    let Some(patch) = patch_of(inp, set, cand, approach) else {
         return Err((
             Reason::Degenerate,
             "the pad does not cover the faces' overlap".into(),
@@ -214,16 +258,30 @@ fn assess(
             ),
         ));
     }
-    let score = score_of(inp, &eval, eval.epsilon_bound);
+    let score = score_of(inp, cand, &eval, eval.epsilon_bound);
     Ok((eval, score))
 }
 
-fn score_of(inp: &Inputs<'_>, eval: &Evaluation, epsilon_l1: f64) -> Score {
+/// The distance from the centre of mass the ranking weighs: the design load's moment arm about
+/// g, (G d_h + a d) / (G + a), with d_h the horizontal distance from g to the vertical through
+/// the centre of mass, d the whole distance and a the task's acceleration in any direction.
+/// Gravity has no moment about a grip straight above or below the centre of mass (a box
+/// gripped from above near its top hangs from the pads; the seed's "close to the centre of
+/// mass" is about the torque the pads must resist), an acceleration has a moment over the
+/// whole distance.
+pub fn load_arm(ctx: &Context, g: &Point3<f64>) -> f64 {
+    let d = g - ctx.com;
+    let a = ctx.acceleration.max(0.0);
+    let gn = crate::units::GRAVITY;
+    (gn * d.xy().norm() + a * d.norm()) / (gn + a)
+}
+
+fn score_of(inp: &Inputs<'_>, cand: &PairCandidate, eval: &Evaluation, epsilon_l1: f64) -> Score {
     rank::score(
         &Criteria {
             force: eval.force,
             force_limit: inp.force_limit,
-            com_distance: eval.com_distance,
+            com_distance: load_arm(inp.ctx, &cand.point),
             radius: inp.ctx.radius,
             contact_area: eval.patch_area,
             pad_area: inp.strategy.pad[0] * inp.strategy.pad[1],
@@ -268,7 +326,7 @@ fn examine_quality(
             format!("epsilon {eps:.4} below planner.min_epsilon {min:.4}"),
         ));
     }
-    q.score = score_of(inp, &q.eval, eps);
+    q.score = score_of(inp, &q.cand, &q.eval, eps);
     q.eval.epsilon_l1 = Some(eps);
     Ok(())
 }
@@ -342,42 +400,65 @@ pub fn search(
     let mut memory = EpsilonMemory::default();
     let mut queue: Vec<Queued> = Vec::new();
     let mut id = 0usize;
+    let step = 0.25 * inp.strategy.pad[1];
     for (pi, pair) in set.pairs.iter().enumerate() {
         for approach in candidates::approaches(&pair.closing)? {
-            id += 1;
-            // On faces, g slides back towards the palm until the palm clears the object's
-            // extent within its footprint.
-            let pose = GripPose {
-                point: pair.point,
-                approach,
-                closing: pair.closing,
-                opening: pair.width,
+            // The deepest the pads may go: the fingertips stop the clearance above the support,
+            // and the palm clears the object's extent within its footprint (the seed's step
+            // 1.3, "choose a grip g close to the centre of mass", with fingers of real length).
+            let pose = pose_of(pair, &approach);
+            let reach = collision::reach_shift(&reach_points, &jaw, &pose);
+            let above = match support {
+                Some(z0) => collision::support_shift(&jaw, &pose, z0, inp.support_clearance)?,
+                None => Ok(0.0),
             };
-            let shift = collision::reach_shift(&reach_points, &jaw, &pose);
-            let cand = if shift > 0.0 {
-                match slide(inp, &set, pair, &approach, shift) {
-                    Ok(c) => c,
-                    Err(detail) => {
-                        reject(tally, id, pair, &approach, Reason::OutOfReach, detail);
-                        continue;
-                    }
+            let first = match above {
+                Ok(s) => s.max(reach),
+                Err(detail) => {
+                    id += 1;
+                    reject(tally, id, pair, &approach, Reason::SupportCollision, detail);
+                    continue;
                 }
-            } else {
-                pair.clone()
             };
-            match assess(inp, &set, &memory, &cand, &approach) {
-                Ok((eval, score)) => queue.push(Queued {
-                    id,
-                    pair: pi,
-                    cand,
-                    approach,
-                    eval,
-                    score,
-                    shift,
-                    tries: 0,
-                    bound_version: 0,
-                }),
-                Err((r, detail)) => reject(tally, id, &cand, &approach, r, detail),
+            let support_bound = above.is_ok_and(|s| s >= reach && s > 0.0);
+            for k in 0..DEPTHS {
+                let shift = first + step * k as f64;
+                let cand = match place(inp, &set, pair, &approach, shift) {
+                    Ok(c) => c,
+                    // The shallower depths end where the pad leaves the faces.
+                    Err(_) if k > 0 => break,
+                    Err(detail) => {
+                        id += 1;
+                        let (reason, detail) = if support_bound {
+                            (
+                                Reason::SupportCollision,
+                                format!(
+                                    "{detail}: the fingertips must stop {:.1} mm above the support",
+                                    inp.support_clearance * 1e3
+                                ),
+                            )
+                        } else {
+                            (Reason::OutOfReach, detail)
+                        };
+                        reject(tally, id, pair, &approach, reason, detail);
+                        break;
+                    }
+                };
+                id += 1;
+                match assess(inp, &set, &memory, &cand, &approach) {
+                    Ok((eval, score)) => queue.push(Queued {
+                        id,
+                        pair: pi,
+                        cand,
+                        approach,
+                        eval,
+                        score,
+                        shift,
+                        tries: 0,
+                        bound_version: 0,
+                    }),
+                    Err((r, detail)) => reject(tally, id, &cand, &approach, r, detail),
+                }
             }
         }
     }
@@ -407,7 +488,7 @@ pub fn search(
         if q.eval.epsilon_l1.is_none() && q.bound_version < memory.version() {
             if let Ok(b) = evaluate::epsilon_bound(inp.ctx, &q.cand, q.eval.patch_radius, &memory) {
                 q.eval.epsilon_bound = q.eval.epsilon_bound.min(b);
-                q.score = score_of(inp, &q.eval, q.eval.epsilon_bound);
+                q.score = score_of(inp, &q.cand, &q.eval, q.eval.epsilon_bound);
             }
             q.bound_version = memory.version();
             queue.push(q);
@@ -428,20 +509,22 @@ pub fn search(
         }
         let tilt = tilts(&q.cand);
         let clearance = jaw.clearance_for(2.0 * tilt[0].max(tilt[1]));
-        let pose = GripPose {
-            point: q.cand.point,
-            approach: q.approach,
-            closing: q.cand.closing,
-            opening: q.cand.width,
-        };
+        let pose = pose_of(&q.cand, &q.approach);
         let refinable = q.tries < REACH_TRIES;
-        match collision::at_grip(inp.model, &jaw, &pose, clearance, support, refinable)? {
+        match collision::at_grip(
+            inp.model,
+            &jaw,
+            &pose,
+            clearance,
+            support.map(|z| (z, inp.support_clearance)),
+            refinable,
+        )? {
             Some(hit) if hit.reason == Reason::PalmCollision && refinable => {
                 let shift = q.shift + hit.depth + 1e-3;
                 let Some(pair) = set.pairs.get(q.pair) else {
                     continue;
                 };
-                match slide(inp, &set, pair, &q.approach, shift) {
+                match place(inp, &set, pair, &q.approach, shift) {
                     Err(detail) => reject(
                         tally,
                         q.id,
@@ -495,13 +578,15 @@ pub fn search(
         }
         let tilt = tilts(&q.cand);
         let clearance = jaw.clearance_for(2.0 * tilt[0].max(tilt[1]));
-        let pose = GripPose {
-            point: q.cand.point,
-            approach: q.approach,
-            closing: q.cand.closing,
-            opening: q.cand.width,
-        };
-        if let Some(hit) = collision::at_grip(inp.model, &jaw, &pose, clearance, support, false)? {
+        let pose = pose_of(&q.cand, &q.approach);
+        if let Some(hit) = collision::at_grip(
+            inp.model,
+            &jaw,
+            &pose,
+            clearance,
+            support.map(|z| (z, inp.support_clearance)),
+            false,
+        )? {
             reject(tally, q.id, &q.cand, &q.approach, hit.reason, hit.detail);
             continue;
         }
@@ -569,7 +654,7 @@ pub fn search(
             }
             phases_out = phases::two_finger(
                 &TwoFingerGrip {
-                    point: pair.point,
+                    point: pair.pad_centre,
                     approach: q.approach,
                     closing: pair.closing,
                     contacts: &pair.contacts,
@@ -621,12 +706,7 @@ fn ranked_grip(
 ) -> Result<Ranked, PlanError> {
     let pair = &f.cand;
     let world = |p: &Point3<f64>| inp.placement.world(p);
-    let pose = GripPose {
-        point: pair.point,
-        approach: f.approach,
-        closing: pair.closing,
-        opening: pair.width,
-    };
+    let pose = pose_of(pair, &f.approach);
     let e = &f.eval;
     let eps_l1 = e.epsilon_l1.unwrap_or(0.0);
     let pre = (pair.width + 2.0 * APPROACH_CLEARANCE).min(inp.strategy.max_opening.max(pair.width));
@@ -643,7 +723,9 @@ fn ranked_grip(
     let grip = Grip {
         candidate: f.id,
         source: pair.source,
-        position: world(&pair.point),
+        position: world(&pair.pad_centre),
+        contact_centre: world(&pair.point),
+        above_support,
         approach: v3(&f.approach),
         closing: v3(&pair.closing),
         orientation: orientation(&pose)?,
@@ -652,6 +734,10 @@ fn ranked_grip(
         force: e.force,
         force_limit: inp.force_limit,
         contacts,
+    let above_support = match inp.placement.support_in_model() {
+        Some(z0) => Some(collision::lowest_point(&jaw_of(inp), &pose)?.0 - z0),
+        None => None,
+    };
         com_distance: e.com_distance,
         pad_inside_face: pair.margin_met,
     };
@@ -695,3 +781,7 @@ pub fn source_name(s: Source) -> &'static str {
         Source::Triple => "contact triple",
     }
 }
+fn jaw_of(inp: &Inputs<'_>) -> crate::geometry::ParallelJaw {
+    collision::jaw(inp.hand, inp.strategy)
+}
+

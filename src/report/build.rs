@@ -1162,6 +1162,13 @@ fn summary(plan: Option<&Plan>, inf: &Inference) -> Vec<KeyValue> {
     } else {
         if let Some(o) = &inf.object {
             rows.push(kv("object", o.clone()));
+            (_, Status::NonPrehensile, Some(n)) => {
+                s.push_str(&format!(
+                    " it can only be held without a grip ({}): {}.",
+                    n.summary,
+                    p.reason.as_deref().unwrap_or("the hand cannot execute it")
+                ));
+            }
         }
         if let Some(h) = &inf.hand {
             rows.push(kv("hand", h.clone()));
@@ -1257,3 +1264,9 @@ pub fn build(plan: Option<&Plan>, inf: &Inference) -> Report {
         notes,
     }
 }
+                Status::NonPrehensile => format!(
+                    "non-prehensile, no grip: {}",
+                    p.reason
+                        .as_deref()
+                        .unwrap_or("the hand cannot execute the hold")
+                ),
