@@ -235,7 +235,7 @@ pub fn support_shift(
     // Each metre back raises the hand by -v_a.z; below a twentieth (an approach within 3 deg of
     // the horizontal) the shift would leave the faces long before it cleared the support.
     let rise = -pose.approach.normalize().z;
-    if !(rise >= 0.05) {
+    if rise.is_nan() || rise < 0.05 {
         return Ok(Err(format!(
             "{} reaches {:.1} mm below the fingertip clearance ({:.1} mm above the support), and this approach does not come from above",
             part_name(part),
