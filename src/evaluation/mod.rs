@@ -60,7 +60,8 @@ pub enum EvaluationError {
 }
 
 /// The taxonomy evaluate compares in: `feix` when the knowledge base has it and `hand` forms
-/// some of its grasps (its `realises` or `approximates` name a Feix node), else `cutkosky`.
+/// some of its grasps (its `realises` or `approximates` name a Feix node, or its `taxonomy` is
+/// `feix`), else `cutkosky`.
 pub fn default_taxonomy(kb: &KnowledgeBase, hand: &str) -> &'static str {
     let names_feix = kb.hand(hand).is_some_and(|h| {
         ["realises", "approximates"].iter().any(|slot| {
@@ -70,7 +71,14 @@ pub fn default_taxonomy(kb: &KnowledgeBase, hand: &str) -> &'static str {
             })
         })
     });
-    if kb.taxonomies().get("feix").is_some() && names_feix {
+    // The hand may name the taxonomy its answers are in (`taxonomy: feix` in hands.facts).
+    let says_feix = kb
+        .hand(hand)
+        .and_then(|h| h.get("taxonomy"))
+        .is_some_and(|v| {
+            v.as_node().is_some_and(|n| &*n.taxonomy == "feix") || v.as_text() == Some("feix")
+        });
+    if kb.taxonomies().get("feix").is_some() && (names_feix || says_feix) {
         "feix"
     } else {
         "cutkosky"
