@@ -15,6 +15,11 @@
 //! - twisting: the patch's smaller extent in the pad plane;
 //! - quality: soft contacts, [`CONE_EDGES`] edges, torque scale 1 / r (r the object's largest
 //!   radius about its centre of mass), torques about the centre of mass.
+//! - stability ([`stability`], the chosen grip): Fearing's three conditions against the design
+//!   load m (g + a) along -z (no safety factor) with the commanded squeeze, the L1 hull volume
+//!   and the robust figure ([`robust_of`]: [`ROBUST_SAMPLES`] trials of the default noise,
+//!   2 mm, 3 deg, mu +- 20 % uniform, the fixed seed; made for the clear grips only, after the
+//!   first ranking).
 
 use std::collections::BTreeMap;
 
@@ -31,8 +36,21 @@ use crate::mechanics::support::{ConvexHullSupport, Support};
 use crate::mechanics::wrench::primitive_wrenches;
 use crate::mechanics::{Contact, ContactModel, QualityParams, QualityReport, quality};
 
+use crate::mechanics::distribution::{
+    DistributionProblem, ExternalWrench, ForceContact, Objective,
+};
+use crate::mechanics::robust::{RobustParams, RobustReport, robust_quality};
+use crate::mechanics::stability::{GripForces, fearing_checks};
+use crate::mechanics::volume::volume_l1;
+
 use super::candidates::PairCandidate;
+use super::rank;
+use super::result::{Score, Stability, Weights};
 use super::settings::CONE_EDGES;
+
+/// Monte Carlo trials of the planner's robust figure: a 95 % interval about +-0.1 wide at 0.5,
+/// for about 1 ms per grip (release build).
+pub const ROBUST_SAMPLES: usize = 100;
 
 /// What every evaluation of one problem shares.
 #[derive(Clone, Debug)]
@@ -288,4 +306,128 @@ pub fn quality_of(
     patch_radius: f64,
 ) -> Result<QualityReport, String> {
     quality(&contacts(pair), &params(ctx, patch_radius)).map_err(|e| e.to_string())
+}
+
+/// Contacts as (point, inward normal), model frame.
+pub type ContactPoints = [(Point3<f64>, Vector3<f64>)];
+
+fn soft_contacts(contacts: &ContactPoints) -> Vec<Contact> {
+    contacts.iter().map(|(p, n)| Contact::new(*p, *n)).collect()
+}
+
+/// The robust figure of soft contacts (see the module doc); `None` when the mechanics refuse
+/// the contacts (they are the planner's own, so this does not happen for a valid grip).
+pub fn robust_of(
+    ctx: &Context,
+    contacts: &ContactPoints,
+    patch_radius: f64,
+) -> Option<RobustReport> {
+    let robust = RobustParams {
+        samples: ROBUST_SAMPLES,
+        ..RobustParams::default()
+    };
+    robust_quality(
+        &soft_contacts(contacts),
+        &params(ctx, patch_radius),
+        &robust,
+    )
+    .ok()
+}
+
+/// The pair's two contacts as (point, inward normal).
+pub fn pair_points(pair: &PairCandidate) -> [(Point3<f64>, Vector3<f64>); 2] {
+    [
+        (pair.contacts[0], pair.normals[0]),
+        (pair.contacts[1], pair.normals[1]),
+    ]
+}
+
+/// Adds the robust term to a clear grip's score when the rules weight it (the figure costs a
+/// Monte Carlo run, so a weight of 0 skips it and leaves the score as it is).
+pub fn add_robust(
+    ctx: &Context,
+    weights: &Weights,
+    contacts: &ContactPoints,
+    patch_radius: f64,
+    score: &mut Score,
+) {
+    if weights.robust > 0.0 {
+        let p = robust_of(ctx, contacts, patch_radius).map(|r| r.probability);
+        *score = rank::with_robust(score, p, weights.robust);
+    }
+}
+
+/// What [`stability`] needs of the grip besides its contacts.
+#[derive(Clone, Copy, Debug)]
+pub struct GripSummary {
+    pub patch_radius: f64,
+    /// Commanded squeeze per finger (N) and the hand's limit (N).
+    pub force: f64,
+    pub force_limit: f64,
+    pub force_closure: bool,
+    pub epsilon_l1: f64,
+}
+
+/// Every stability check of a grip (see the module doc); `None` when the force distribution
+/// cannot be set up for these contacts.
+pub fn stability(ctx: &Context, contacts: &ContactPoints, grip: &GripSummary) -> Option<Stability> {
+    let problem = DistributionProblem {
+        contacts: contacts
+            .iter()
+            .map(|(p, n)| ForceContact {
+                point: *p,
+                normal: *n,
+                mu: ctx.mu,
+                model: ContactModel::Soft,
+                patch_radius: Some(grip.patch_radius),
+            })
+            .collect(),
+        center: ctx.com,
+        external: ExternalWrench {
+            force: Vector3::new(
+                0.0,
+                0.0,
+                -ctx.mass * (crate::units::GRAVITY + ctx.acceleration),
+            ),
+            torque: Vector3::zeros(),
+        },
+        max_normal: None,
+        objective: Objective::TotalNormal,
+    };
+    let checks = fearing_checks(
+        &problem,
+        &GripForces {
+            commanded: grip.force,
+            limit: grip.force_limit,
+            force_closure: grip.force_closure,
+            epsilon_l1: grip.epsilon_l1,
+        },
+    )
+    .ok()?;
+    let volume = primitive_wrenches(&soft_contacts(contacts), &params(ctx, grip.patch_radius))
+        .ok()
+        .map(|set| volume_l1(&set))
+        .filter(|v| v.status != "failed")
+        .map(|v| v.volume);
+    // A residual below 1e-9 of the load is round-off: shown as 0 so the plan's bytes do not
+    // depend on the last bits of a solve.
+    let equilibrium = checks.equilibrium.map(|mut e| {
+        let tiny = 1e-9 * e.load.max(grip.force);
+        if e.net_force < tiny {
+            e.net_force = 0.0;
+        }
+        if e.net_moment < tiny * ctx.radius {
+            e.net_moment = 0.0;
+        }
+        e
+    });
+    Some(Stability {
+        equilibrium,
+        friction_cones: checks.friction_cones,
+        force_closure: checks.force_closure,
+        volume_l1: volume,
+        robust: robust_of(ctx, contacts, grip.patch_radius),
+        commanded: checks.commanded,
+        distributions: checks.distributions,
+    })
 }

@@ -10,6 +10,11 @@
 //! | `epsilon`      | eps_L1 / [`EPSILON_FULL`], at most 1     | Ferrari-Canny eps_L1         |
 //! | `twist`        | atan(L / w) / 45 deg, at most 1          | extra opening to twist (m)   |
 //! | `slip`         | cone margin / atan mu (two pads only)   | cone margin (rad)            |
+//! | `robust`       | P(force closure) under noise            | the same probability         |
+//!
+//! The `robust` term ([`with_robust`]) is added after the first ranking, to the clear grips
+//! only (a Monte Carlo estimate is too dear for every candidate); its weight,
+//! planner.weight_robust, is 0 unless a rule sets it.
 
 use super::result::{Score, ScoreTerm, Weights};
 
@@ -94,6 +99,40 @@ pub fn score(c: &Criteria, w: &Weights) -> Score {
             unit,
         })
         .collect();
+    Score {
+        total: terms.iter().map(|t| t.contribution).sum(),
+        terms,
+    }
+}
+
+/// The score with the `robust` term added: `probability` of force closure under noise (already
+/// 0..1), weighted by planner.weight_robust, every contribution renormalised over the new sum
+/// of weights. The robust figure is a Monte Carlo estimate, so it is made only for the few
+/// clear grips after the first ranking (see [`super::evaluate::robust_of`]); a grip without it
+/// (`None`) gets the term at 0.
+pub fn with_robust(score: &Score, probability: Option<f64>, weight: f64) -> Score {
+    let mut terms: Vec<ScoreTerm> = score
+        .terms
+        .iter()
+        .filter(|t| t.name != "robust")
+        .cloned()
+        .collect();
+    terms.push(ScoreTerm {
+        name: "robust",
+        weight,
+        value: unit(probability.unwrap_or(0.0)),
+        contribution: 0.0,
+        raw: probability.unwrap_or(0.0),
+        unit: "",
+    });
+    let sum: f64 = terms.iter().map(|t| t.weight).sum();
+    for t in &mut terms {
+        t.contribution = if sum > 0.0 {
+            t.weight * t.value / sum
+        } else {
+            0.0
+        };
+    }
     Score {
         total: terms.iter().map(|t| t.contribution).sum(),
         terms,

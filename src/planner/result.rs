@@ -9,9 +9,12 @@ use serde::Serialize;
 
 use crate::engine::Why;
 use crate::geometry::{SweepOutcome, SweepTarget};
+use crate::mechanics::distribution::{Distribution, DistributionComparison};
 use crate::mechanics::force_angle::{FingerCouple, ForceAngleCurve, Rotation};
 use crate::mechanics::graspability::Graspability;
+use crate::mechanics::robust::RobustReport;
 use crate::mechanics::slip::{RotationalGrip, TranslationalGrip, Twist};
+use crate::mechanics::stability::{ClosureCheck, ConeCheck, Equilibrium};
 
 use super::filters::Reason;
 
@@ -301,6 +304,33 @@ pub struct Margins {
     pub force_reserve: f64,
     /// force / force_limit.
     pub force_utilisation: f64,
+    /// Fearing's three conditions by name with their figures, the wrench hull's volume, the
+    /// robust figure and both force distributions (the chosen grip only; null for the
+    /// alternatives' margins).
+    pub stability: Option<Stability>,
+}
+
+/// Every stability check of the chosen grip, named (docs/PLAN_JSON.md). The load is the
+/// design load m (g + a) along -z at the centre of mass (no safety factor); the forces are in
+/// newtons, moments in N m, positions in the world's axes about the centre of mass.
+#[derive(Clone, Debug, Serialize)]
+pub struct Stability {
+    /// Fearing 1: the residual of the commanded forces (net force and moment).
+    pub equilibrium: Option<Equilibrium>,
+    /// Fearing 2: the worst contact's friction-cone margin under the commanded forces.
+    pub friction_cones: Option<ConeCheck>,
+    /// Fearing 3: force closure, eps_L1 and the force reserve.
+    pub force_closure: ClosureCheck,
+    /// Volume of the L1 wrench hull (GraspIt!'s second metric), in the conventions of epsilon;
+    /// null when the hull could not be completed.
+    pub volume_l1: Option<f64>,
+    /// The probability of force closure under pose and friction noise (Monte Carlo).
+    pub robust: Option<RobustReport>,
+    /// Kumar & Waldron's forces at the commanded squeeze (the forces of conditions 1 and 2).
+    pub commanded: Distribution,
+    /// The optimal (SOCP) and fast (Kumar & Waldron) forces at their least squeeze, and the
+    /// relative difference of their total normal force.
+    pub distributions: DistributionComparison,
 }
 
 /// A slip check: the mechanics' result and the safety factor the grip's force achieves
@@ -601,6 +631,8 @@ pub struct Weights {
     pub epsilon: f64,
     pub twist: f64,
     pub slip: f64,
+    /// The robust figure's weight (0 unless a rule sets planner.weight_robust).
+    pub robust: f64,
 }
 
 /// The origin of one planner parameter.

@@ -11,6 +11,9 @@ use super::result::{SettingSource, Weights};
 
 /// Ranking weight of every criterion the rules leave unset.
 pub const DEFAULT_WEIGHT: f64 = 1.0;
+/// planner.weight_robust unless a rule sets it: the robust figure (a Monte Carlo estimate, made
+/// for the few clear grips only) ranks only where the rules ask for it.
+pub const DEFAULT_WEIGHT_ROBUST: f64 = 0.0;
 /// planner.max_force_fraction unless a rule sets it: the whole of the hand's force.
 pub const DEFAULT_MAX_FORCE_FRACTION: f64 = 1.0;
 /// planner.standoff unless a rule sets it (m): the approach distance of MoveIt's examples.
@@ -299,6 +302,9 @@ pub fn planner_params(inf: &Inference, notes: &mut Vec<String>) -> PlannerParams
         epsilon: weight("weight_epsilon"),
         twist: weight("weight_twist"),
         slip: weight("weight_slip"),
+        // The robust figure is always reported; it ranks only where a rule asks for it.
+        robust: read("weight_robust", Some(DEFAULT_WEIGHT_ROBUST), 0.0, false)
+            .unwrap_or(DEFAULT_WEIGHT_ROBUST),
     };
     let min_epsilon = read("min_epsilon", None, 0.0, false);
     let max_force_fraction = read(

@@ -25,6 +25,7 @@ fn weights(v: f64) -> Weights {
         epsilon: v,
         twist: v,
         slip: v,
+        robust: v,
     }
 }
 

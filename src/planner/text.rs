@@ -181,6 +181,110 @@ fn margin_lines(s: &mut String, m: &Margins) {
         n(m.force_reserve),
         format_number(100.0 * m.force_utilisation, 3)
     );
+    if let Some(st) = &m.stability {
+        stability_lines(s, st);
+    }
+}
+
+/// Fearing's three conditions by name, the hull volume, the robust figure and both force
+/// distributions.
+fn stability_lines(s: &mut String, st: &super::result::Stability) {
+    let holds = |b: bool| if b { "holds" } else { "FAILS" };
+    match &st.equilibrium {
+        Some(e) => {
+            let _ = writeln!(
+                s,
+                "  Fearing 1, equilibrium: {}; the commanded forces leave a net force of {} and a net moment of {} N*m against the load of {}",
+                holds(e.holds),
+                n(e.net_force),
+                format_number(e.net_moment, 4),
+                n(e.load)
+            );
+        }
+        None => {
+            let _ = writeln!(
+                s,
+                "  Fearing 1, equilibrium: FAILS; the squeeze cannot be commanded ({})",
+                st.commanded.message.as_deref().unwrap_or("no forces")
+            );
+        }
+    }
+    if let Some(c) = &st.friction_cones {
+        let _ = writeln!(
+            s,
+            "  Fearing 2, friction cones: {}; the worst force (contact {}) uses {}% of its friction limit (margin {}), {} inside the cone's edge",
+            holds(c.holds),
+            c.worst_contact + 1,
+            format_number(100.0 * c.utilisation, 3),
+            format_number(c.margin, 3),
+            deg(c.angle_to_edge)
+        );
+    }
+    let f = &st.force_closure;
+    let _ = writeln!(
+        s,
+        "  Fearing 3, force closure: {}; {}, epsilon L1 {}; needs {} per finger, commanded {}, the hand allows {}: reserve {}",
+        holds(f.holds),
+        if f.force_closure {
+            "in force closure"
+        } else {
+            "not in force closure"
+        },
+        format_number(f.epsilon_l1, 4),
+        n(f.needed),
+        n(f.commanded),
+        n(f.limit),
+        f.reserve
+            .map(|r| format!("{} times the need", format_number(r, 4)))
+            .unwrap_or_else(|| "none".into())
+    );
+    let _ = writeln!(
+        s,
+        "  wrench hull volume (L1, beside epsilon): {}",
+        st.volume_l1
+            .map(|v| format_number(v, 4))
+            .unwrap_or_else(|| "not computed".into())
+    );
+    if let Some(r) = &st.robust {
+        let _ = writeln!(
+            s,
+            "  robust force closure: {} of {} trials (P = {}, 95% {} to {}) with contacts off by {} per axis, normals by {}, mu +-{}% ({})",
+            r.force_closure,
+            r.samples,
+            format_number(r.probability, 3),
+            format_number(r.interval[0], 3),
+            format_number(r.interval[1], 3),
+            mm(r.position_sigma),
+            deg(r.orientation_sigma),
+            format_number(100.0 * r.friction_spread, 3),
+            r.friction_noise
+        );
+    }
+    let d = &st.distributions;
+    let forces = |dist: &crate::mechanics::distribution::Distribution| {
+        if dist.forces.is_empty() {
+            return format!("{:?}", dist.status).to_lowercase();
+        }
+        let each: Vec<String> = dist
+            .forces
+            .iter()
+            .map(|f| format_number(f.normal, 4))
+            .collect();
+        format!("{} ({} N)", n(dist.total_normal), each.join(", "))
+    };
+    let _ = writeln!(
+        s,
+        "  force distribution (least squeeze, normal forces): optimal SOCP {}, Kumar & Waldron {}{}",
+        forces(&d.optimal),
+        forces(&d.fast),
+        d.relative_gap
+            .map(|g| if g.abs() < 1e-6 {
+                ": the same, to the solver's tolerance".to_string()
+            } else {
+                format!(": {}% more", format_number(100.0 * g, 3))
+            })
+            .unwrap_or_default()
+    );
 }
 
 fn third_finger_lines(s: &mut String, t: &super::result::ThirdFingerAdvice) {

@@ -307,6 +307,35 @@ pub fn search(inp: &Inputs<'_>, tally: &mut Tally) -> Result<Outcome, PlanError>
         }
     }
     counts.clear = chosen.len();
+    // The robust term (planner.weight_robust), for the clear grips only, then their order again.
+    for (fi, _) in &chosen {
+        if let Some(f) = feasible.get_mut(*fi)
+            && let Some(t) = triples.get(f.triple)
+        {
+            let points: Vec<_> = t
+                .contacts
+                .iter()
+                .map(|c| (c.point, c.inward_normal))
+                .collect();
+            super::evaluate::add_robust(
+                inp.ctx,
+                inp.weights,
+                &points,
+                f.patch_radius,
+                &mut f.score,
+            );
+        }
+    }
+    chosen.sort_by(|a, b| {
+        let key = |i: usize| {
+            feasible
+                .get(i)
+                .map_or((i64::MIN, usize::MAX), |f| (quant(f.score.total), f.id))
+        };
+        let (sa, ia) = key(a.0);
+        let (sb, ib) = key(b.0);
+        sb.cmp(&sa).then(ia.cmp(&ib))
+    });
     counts.unexamined = feasible.len().saturating_sub(counts.swept);
     let mut ranked = Vec::new();
     let mut phases = Vec::new();
@@ -378,6 +407,27 @@ pub fn search(inp: &Inputs<'_>, tally: &mut Tally) -> Result<Outcome, PlanError>
             contact_area: area,
             force_reserve: inp.force_limit - f.force,
             force_utilisation: f.force / inp.force_limit.max(f64::MIN_POSITIVE),
+            // Every check by name, for the chosen grip.
+            stability: (k == 0)
+                .then(|| {
+                    let points: Vec<_> = t
+                        .contacts
+                        .iter()
+                        .map(|c| (c.point, c.inward_normal))
+                        .collect();
+                    super::evaluate::stability(
+                        inp.ctx,
+                        &points,
+                        &super::evaluate::GripSummary {
+                            patch_radius: f.patch_radius,
+                            force: f.force,
+                            force_limit: inp.force_limit,
+                            force_closure: true,
+                            epsilon_l1: f.epsilon_l1,
+                        },
+                    )
+                })
+                .flatten(),
         };
         if k == 0 {
             phases = triple_phases(inp, t, f, pre, outcome.clone(), &world);

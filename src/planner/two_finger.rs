@@ -598,6 +598,18 @@ pub fn search(
             None => clear.push((q, SweepOutcome::Clear)),
         }
     }
+    // The robust term (planner.weight_robust), for the clear grips only: a Monte Carlo figure
+    // is too dear for every candidate (evaluate::robust_of).
+    for (q, _) in &mut clear {
+        let points = evaluate::pair_points(&q.cand);
+        evaluate::add_robust(
+            inp.ctx,
+            inp.weights,
+            &points,
+            q.eval.patch_radius,
+            &mut q.score,
+        );
+    }
     clear.sort_by_key(|c| queue_key(&c.0));
     counts.feasible = feasible;
     counts.clear = clear.len();
@@ -764,6 +776,20 @@ fn ranked_grip(
         contact_area: e.patch_area,
         force_reserve: inp.force_limit - e.force,
         force_utilisation: e.force / inp.force_limit.max(f64::MIN_POSITIVE),
+        // Every check by name, for the chosen grip (the one with the full quality report).
+        stability: quality.and_then(|q| {
+            evaluate::stability(
+                inp.ctx,
+                &evaluate::pair_points(pair),
+                &evaluate::GripSummary {
+                    patch_radius: e.patch_radius,
+                    force: e.force,
+                    force_limit: inp.force_limit,
+                    force_closure: q.force_closure,
+                    epsilon_l1: q.epsilon_l1,
+                },
+            )
+        }),
     };
     Ok(Ranked {
         grip,

@@ -582,7 +582,150 @@ fn margin_rows(m: &Margins, min_epsilon: Option<f64>) -> Vec<MarginRow> {
         ok: None,
         detail: "the smallest contact patch".into(),
     });
+    if let Some(st) = &m.stability {
+        stability_rows(st, &mut rows);
+    }
     rows
+}
+
+/// Fearing's three conditions by name, the hull volume, the robust figure and the two force
+/// distributions side by side.
+fn stability_rows(st: &crate::planner::result::Stability, rows: &mut Vec<MarginRow>) {
+    match &st.equilibrium {
+        Some(e) => rows.push(MarginRow {
+            name: "Fearing 1: equilibrium".into(),
+            value: format!(
+                "net force {}, net moment {} N m",
+                newton(e.net_force),
+                num(e.net_moment)
+            ),
+            requirement: "zero (below a millionth of the load)".into(),
+            ok: Some(e.holds),
+            detail: format!(
+                "the commanded forces (Kumar & Waldron at the commanded squeeze) against the load of {}",
+                newton(e.load)
+            ),
+        }),
+        None => rows.push(MarginRow {
+            name: "Fearing 1: equilibrium".into(),
+            value: "no commanded forces".into(),
+            requirement: "zero (below a millionth of the load)".into(),
+            ok: Some(false),
+            detail: st
+                .commanded
+                .message
+                .clone()
+                .unwrap_or_else(|| "the squeeze cannot be commanded".into()),
+        }),
+    }
+    if let Some(c) = &st.friction_cones {
+        rows.push(MarginRow {
+            name: "Fearing 2: friction cones".into(),
+            value: format!(
+                "worst contact {} uses {} of its limit ({} inside the cone's edge)",
+                c.worst_contact + 1,
+                percent(c.utilisation),
+                deg(c.angle_to_edge)
+            ),
+            requirement: "every force inside its cone (used <= 100%)".into(),
+            ok: Some(c.holds),
+            detail: format!(
+                "margin 1 - |f_t| / (mu f_n) = {} (soft contacts: the elliptic limit with torsion)",
+                num(c.margin)
+            ),
+        });
+    }
+    let f = &st.force_closure;
+    rows.push(MarginRow {
+        name: "Fearing 3: force closure and reserve".into(),
+        value: format!(
+            "{}, epsilon {}; reserve {}",
+            if f.force_closure { "yes" } else { "no" },
+            num(f.epsilon_l1),
+            f.reserve
+                .map(|r| format!("{} times the need", num(r)))
+                .unwrap_or_else(|| "none".into())
+        ),
+        requirement: "force closure, and the hand can squeeze harder than needed".into(),
+        ok: Some(f.holds),
+        detail: format!(
+            "needs {} per finger (the optimal distribution), commanded {}, the hand allows {}",
+            newton(f.needed),
+            newton(f.commanded),
+            newton(f.limit)
+        ),
+    });
+    rows.push(MarginRow {
+        name: "Wrench hull volume".into(),
+        value: st
+            .volume_l1
+            .map(num)
+            .unwrap_or_else(|| "not computed".into()),
+        requirement: "larger is better".into(),
+        ok: None,
+        detail: "volume of the L1 grasp wrench space (GraspIt!'s second metric), in the conventions of epsilon".into(),
+    });
+    if let Some(r) = &st.robust {
+        rows.push(MarginRow {
+            name: "Robust force closure".into(),
+            value: format!(
+                "P = {} ({} of {} trials; 95% {} to {})",
+                num(r.probability),
+                r.force_closure,
+                r.samples,
+                num(r.interval[0]),
+                num(r.interval[1])
+            ),
+            requirement: "larger is better".into(),
+            ok: None,
+            detail: format!(
+                "contacts off by {} per axis, normals tilted {} per axis, mu +-{} ({}), seed {}",
+                mm(r.position_sigma),
+                deg(r.orientation_sigma),
+                percent(r.friction_spread),
+                r.friction_noise,
+                r.seed
+            ),
+        });
+    }
+    let d = &st.distributions;
+    // Plain copies (contact, normal force): the report names no solver type.
+    let optimal: Vec<(usize, f64)> = d
+        .optimal
+        .forces
+        .iter()
+        .map(|f| (f.index, f.normal))
+        .collect();
+    let fast: Vec<(usize, f64)> = d.fast.forces.iter().map(|f| (f.index, f.normal)).collect();
+    let forces = |each: &[(usize, f64)], total: f64, message: Option<&String>| {
+        if each.is_empty() {
+            return message.cloned().unwrap_or_else(|| "not solved".into());
+        }
+        let each: Vec<String> = each
+            .iter()
+            .map(|(i, f)| format!("{} {}", i + 1, newton(*f)))
+            .collect();
+        format!("{} in all ({})", newton(total), each.join(", "))
+    };
+    rows.push(MarginRow {
+        name: "Force distribution".into(),
+        value: format!(
+            "optimal {}; Kumar & Waldron {}",
+            newton(d.optimal.total_normal),
+            newton(d.fast.total_normal)
+        ),
+        requirement: match d.relative_gap {
+            Some(g) if g.abs() < 1e-6 => "the same, to the solver's tolerance".into(),
+            Some(g) => format!("the fast method needs {} more", percent(g)),
+            None => "both methods solved".into(),
+        },
+        ok: None,
+        detail: format!(
+            "normal forces at the least squeeze: SOCP {}; Kumar & Waldron {}",
+            forces(&optimal, d.optimal.total_normal, d.optimal.message.as_ref()),
+            forces(&fast, d.fast.total_normal, d.fast.message.as_ref())
+        ),
+    });
 }
 
 fn sweep_words(s: &crate::geometry::SweepOutcome) -> String {
