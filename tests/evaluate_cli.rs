@@ -375,7 +375,7 @@ fn calibrate_write_changes_only_the_numbers_and_keeps_every_comment() {
     ]);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("wrote 2 factors into 1 files"),
+        stderr(&o).contains("wrote 2 factors into 1 file under"),
         "{}",
         stderr(&o)
     );

@@ -165,8 +165,10 @@ pub fn run(args: CalibrateArgs) -> Outcome {
     {
         match write_back(&l.kb, dir, &c, &l, &runs.structure) {
             Ok(n) => eprintln!(
-                "prehensile calibrate: wrote {} factors into {n} files under {}",
+                "prehensile calibrate: wrote {} factor{} into {n} file{} under {}",
                 c.changes.len(),
+                if c.changes.len() == 1 { "" } else { "s" },
+                if n == 1 { "" } else { "s" },
                 dir.display()
             ),
             Err(e) => return super::input_error("calibrate", e),

@@ -15,6 +15,10 @@ pub enum RowsShown {
     None,
 }
 
+fn rows_text(n: usize) -> String {
+    format!("{n} row{}", if n == 1 { "" } else { "s" })
+}
+
 fn pct(v: f64) -> String {
     format!("{:.1}%", 100.0 * v)
 }
@@ -67,7 +71,7 @@ fn figure_lines(t: &Totals, floor: f64) -> Vec<(&'static str, String)> {
                 floor
             ),
         ),
-        ("no choice", format!("{} rows", t.no_choice)),
+        ("no choice", rows_text(t.no_choice)),
     ]
 }
 
@@ -178,10 +182,10 @@ pub fn text(e: &Evaluation, rows: RowsShown) -> String {
             .collect();
         let _ = writeln!(
             s,
-            "  {} ({}): {} rows, first observed {}{}{}",
+            "  {} ({}): {}, first observed {}{}{}",
             r.rule,
             r.location,
-            r.rows,
+            rows_text(r.rows),
             pct(r.first_observed),
             if sug.is_empty() { "" } else { "; " },
             sug.join("; ")
