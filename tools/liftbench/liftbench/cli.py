@@ -225,6 +225,12 @@ def print_line(rec):
 
 
 def print_totals(summary):
+    by_set = summary["by_set"]
+    for name, t in by_set.items():
+        margin = t["all"]["planner"]["held"] - t["all"]["heuristic"]["held"]
+        print(f"set {name}: planner lifts {t['all']['planner']['held']}, heuristic "
+              f"{t['all']['heuristic']['held']} (margin {margin:+d}); of those that fit "
+              f"{t['fits']['planner']['held']} vs {t['fits']['heuristic']['held']}")
     for scope in ("all", "fits"):
         for who in ("planner", "heuristic"):
             t = summary["totals"][scope][who]
