@@ -26,7 +26,9 @@ fn text_report_names_the_choice_and_explains_it() {
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let out = stdout(&o);
     assert!(
-        out.contains("chosen: mini.medium_wrap \"Medium Wrap\" (#3), belief 0.8, realised"),
+        out.contains(
+            "chosen: mini.medium_wrap \"Medium Wrap\" (#3), belief 0.8, probability 0.884, realised"
+        ),
         "{out}"
     );
     assert!(
@@ -254,4 +256,233 @@ fn mesh_objects_load_relative_to_the_problem_file() {
     let err = stderr(&o);
     assert!(err.contains("missing_mesh.grasp:2:3"), "{err}");
     assert!(err.contains("none_such.obj"), "{err}");
+}
+
+/// `choose` with the shipped knowledge base (or `--kb` given in `args`).
+fn choose_shipped(args: &[&str]) -> Output {
+    Command::new(env!("CARGO_BIN_EXE_prehensile"))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .arg("choose")
+        .args(args)
+        .output()
+        .expect("the binary runs")
+}
+
+fn json(o: &Output) -> serde_json::Value {
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(o));
+    serde_json::from_slice(&o.stdout).expect("valid JSON")
+}
+
+#[test]
+fn probabilities_are_a_distribution_over_the_eligible_grasps() {
+    for tax in ["cutkosky", "feix"] {
+        for file in [
+            "examples/pen.grasp",
+            "examples/mug.grasp",
+            "examples/hammer.grasp",
+        ] {
+            let v = json(&choose_shipped(&[
+                file,
+                "--taxonomy",
+                tax,
+                "--format",
+                "json",
+            ]));
+            let ranked = v["ranked"].as_array().unwrap();
+            let total: f64 = ranked
+                .iter()
+                .map(|g| g["probability"].as_f64().unwrap())
+                .sum();
+            assert!((total - 1.0).abs() < 1e-9, "{tax} {file}: {total}");
+            for g in ranked {
+                if g["eligible"] == false {
+                    assert_eq!(g["probability"].as_f64(), Some(0.0), "{}", g["node"]);
+                }
+            }
+            // Ranked by belief, so by probability too.
+            let eligible: Vec<&serde_json::Value> =
+                ranked.iter().filter(|g| g["eligible"] == true).collect();
+            for w in eligible.windows(2) {
+                let (a, b) = (&w[0], &w[1]);
+                assert!(a["belief"].as_f64() >= b["belief"].as_f64());
+                assert!(a["probability"].as_f64() >= b["probability"].as_f64());
+            }
+            assert_eq!(v["chosen"]["probability"], ranked[0]["probability"]);
+        }
+    }
+}
+
+#[test]
+fn choose_in_feix_counts_the_cutkosky_evidence_and_shows_the_mapped_grasp() {
+    let cut = json(&choose_shipped(&[
+        "examples/hammer.grasp",
+        "--format",
+        "json",
+    ]));
+    let feix = json(&choose_shipped(&[
+        "examples/hammer.grasp",
+        "--taxonomy",
+        "feix",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(cut["taxonomy"], "cutkosky");
+    assert_eq!(feix["taxonomy"], "feix");
+    assert_eq!(feix["ranked"].as_array().unwrap().len(), 33);
+    // Every Feix grasp with a Cutkosky counterpart has that grasp's belief and realisation,
+    // unless a rule wrote evidence on the Feix grasp or its Feix ancestors too.
+    let feix_nodes = feix["nodes"].as_array().unwrap();
+    let own_feix_evidence = |g: &serde_json::Value| {
+        g["path"].as_array().unwrap().iter().any(|name| {
+            feix_nodes
+                .iter()
+                .find(|n| n["node"] == format!("feix.{}", name.as_str().unwrap()))
+                .is_some_and(|n| !n["evidence"].as_array().unwrap().is_empty())
+        })
+    };
+    let mut compared = 0;
+    for g in feix["ranked"].as_array().unwrap() {
+        let Some(m) = g["mapped"].as_array().unwrap().first() else {
+            continue;
+        };
+        let c = cut["ranked"]
+            .as_array()
+            .unwrap()
+            .iter()
+            .find(|c| c["node"] == m["node"])
+            .unwrap();
+        assert_eq!(
+            c["mapped"][0]["node"], g["node"],
+            "the mapping holds both ways"
+        );
+        assert_eq!(c["realisation"], g["realisation"], "{}", g["node"]);
+        if !own_feix_evidence(g) {
+            let (a, b) = (c["belief"].as_f64().unwrap(), g["belief"].as_f64().unwrap());
+            assert!((a - b).abs() < 1e-9, "{}: {a} against {b}", g["node"]);
+            compared += 1;
+        }
+    }
+    assert!(compared >= 10, "only {compared} grasps compared");
+    // The text names the mapped grasp of the other taxonomy.
+    let o = choose_shipped(&["examples/hammer.grasp", "--taxonomy", "feix"]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let out = stdout(&o);
+    assert!(out.contains("taxonomy: feix"), "{out}");
+    assert!(out.contains("same as: cutkosky."), "{out}");
+    assert!(
+        out.contains("belief  probability  status    same as"),
+        "{out}"
+    );
+}
+
+#[test]
+fn an_unknown_taxonomy_is_bad_input_with_a_suggestion() {
+    let o = choose_shipped(&["examples/pen.grasp", "--taxonomy", "fiex"]);
+    assert_eq!(o.status.code(), Some(2));
+    let e = stderr(&o);
+    assert!(e.contains("no such taxonomy"), "{e}");
+    assert!(e.contains("did you mean `feix`?"), "{e}");
+}
+
+/// A copy of the shipped knowledge base with one more file in `rules/`, in a fresh folder.
+fn kb_with(name: &str, file: &str, text: &str) -> std::path::PathBuf {
+    let root = std::path::Path::new(env!("CARGO_MANIFEST_DIR"));
+    let dir = std::env::temp_dir().join(format!("prehensile-{name}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    for sub in ["rules", "taxonomy"] {
+        std::fs::create_dir_all(dir.join(sub)).unwrap();
+        for e in std::fs::read_dir(root.join(sub)).unwrap() {
+            let p = e.unwrap().path();
+            if p.is_file() {
+                std::fs::copy(&p, dir.join(sub).join(p.file_name().unwrap())).unwrap();
+            }
+        }
+    }
+    std::fs::write(dir.join("rules").join(file), text).unwrap();
+    dir
+}
+
+#[test]
+fn a_rule_can_choose_a_feix_grasp_cutkosky_lacks() {
+    let dir = kb_with(
+        "feix-rule",
+        "test.rules",
+        r#"
+rule pen_in_a_ring "A test rule: the pen is held in the Feix ring grasp (#31), which Cutkosky lacks."
+when
+  object.name == "pen"
+then
+  suggest feix.ring cf 1
+end
+
+hand feix_hand "A human hand whose answers are in Feix's taxonomy (test)" {
+  kind: human
+  fingers: 5
+  opening: 0 mm .. 120 mm
+  min_opening: 0 mm
+  max_opening: 120 mm
+  max_force: 350 N
+  pinch_force: 70 N
+  fist_width: 85 mm
+  pad: [15 mm, 20 mm]
+  pad_material: skin
+  finger_length: 80 mm
+  finger_width: 18 mm
+  finger_thickness: 16 mm
+  palm: [85 mm, 105 mm, 30 mm]
+  realises: [feix.grasp]
+  taxonomy: "feix"
+}
+"#,
+    );
+    let kb = dir.to_string_lossy().to_string();
+    // The hand's slot says feix: no flag needed.
+    let v = json(&choose_shipped(&[
+        "examples/pen.grasp",
+        "--kb",
+        &kb,
+        "--hand",
+        "feix_hand",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(v["taxonomy"], "feix");
+    assert_eq!(v["chosen"]["node"], "feix.ring");
+    assert_eq!(v["chosen"]["mapped"], serde_json::json!([]));
+    assert!((v["chosen"]["belief"].as_f64().unwrap() - 1.0).abs() < 1e-12);
+    // The rule's evidence is in the explanation, and the flag overrides the hand.
+    let ex = &v["explanation"]["evidence"];
+    assert!(
+        ex.as_array()
+            .unwrap()
+            .iter()
+            .any(|e| e["rule"] == "pen_in_a_ring" && e["node"] == "feix.ring"),
+        "{ex}"
+    );
+    let cut = json(&choose_shipped(&[
+        "examples/pen.grasp",
+        "--kb",
+        &kb,
+        "--hand",
+        "feix_hand",
+        "--taxonomy",
+        "cutkosky",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(cut["taxonomy"], "cutkosky");
+    assert_ne!(cut["chosen"]["node"], "feix.ring");
+    let text = stdout(&choose_shipped(&[
+        "examples/pen.grasp",
+        "--kb",
+        &kb,
+        "--hand",
+        "feix_hand",
+    ]));
+    assert!(
+        text.contains("chosen: feix.ring \"Ring\" (#31), belief 1"),
+        "{text}"
+    );
+    assert!(text.contains("same as: none"), "{text}");
+    let _ = std::fs::remove_dir_all(&dir);
 }

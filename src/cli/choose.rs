@@ -1,5 +1,6 @@
-//! `prehensile choose FILE [--format text|json] [--hand NAME] [--kb DIR]`: the grasp type
-//! only (no grip geometry). Exit 0 with a choice, 1 when no grasp is realisable, 2 on bad input
+//! `prehensile choose FILE [--format text|json] [--hand NAME] [--taxonomy NAME] [--kb DIR]`:
+//! the grasp type only (no grip geometry), in the taxonomy `--taxonomy` names, else the one the
+//! hand's `taxonomy` slot names, else Cutkosky's. Exit 0 with a choice, 1 when no grasp is realisable, 2 on bad input
 //! (with diagnostics).
 
 use std::io::IsTerminal;
@@ -34,6 +35,10 @@ pub struct ChooseArgs {
     /// Use this library hand instead of the problem's
     #[arg(long)]
     pub hand: Option<String>,
+    /// Choose among the grasps of this taxonomy (`cutkosky`, `feix`); default: the hand's
+    /// `taxonomy` slot, else cutkosky
+    #[arg(long, value_name = "NAME")]
+    pub taxonomy: Option<String>,
     /// Load the knowledge base from this folder instead of the shipped one
     #[arg(long, value_name = "DIR")]
     pub kb: Option<PathBuf>,
@@ -87,6 +92,32 @@ pub(crate) fn load_kb(dir: Option<&Path>, command: &str) -> Result<KnowledgeBase
     }
 }
 
+/// Rejects a `--taxonomy` the knowledge base does not have, naming those it has.
+pub(crate) fn check_taxonomy_option(
+    kb: &KnowledgeBase,
+    taxonomy: Option<&str>,
+    command: &str,
+) -> Result<(), Outcome> {
+    let Some(name) = taxonomy else {
+        return Ok(());
+    };
+    let taxes = kb.taxonomies();
+    if taxes.get(name).is_some() {
+        return Ok(());
+    }
+    let known = taxes.names();
+    let hint = crate::dsl::suggest::did_you_mean(name, known.iter().copied())
+        .map(|h| format!("; {h}"))
+        .unwrap_or_default();
+    Err(super::input_error(
+        command,
+        format!(
+            "--taxonomy {name}: no such taxonomy (the knowledge base has {}){hint}",
+            known.join(", ")
+        ),
+    ))
+}
+
 /// The JSON document of `choose`: the inference (ranked grasps with beliefs and taxonomy
 /// paths, the choice, planner parameters, notes, facts, the trace) and the explanation.
 #[derive(Serialize)]
@@ -111,6 +142,9 @@ pub fn run(args: ChooseArgs) -> Outcome {
     if let Err(o) = super::check_hand_option(&kb, args.hand.as_deref(), "choose") {
         return o;
     }
+    if let Err(o) = check_taxonomy_option(&kb, args.taxonomy.as_deref(), "choose") {
+        return o;
+    }
     let opts = LoadOptions {
         hand: args.hand.clone(),
     };
@@ -124,6 +158,7 @@ pub fn run(args: ChooseArgs) -> Outcome {
     emit_diagnostics(&loaded.warnings, &loaded.sources);
     let run_opts = RunOptions {
         firing_limit: args.firing_limit,
+        taxonomy: args.taxonomy.clone(),
         ..RunOptions::default()
     };
     let inf = match loaded.problem.infer(&kb, &run_opts) {

@@ -10,6 +10,9 @@
 //! the result of folding a list would depend on its order. [`combine_all`] therefore combines
 //! all positive evidence into one belief, all negative evidence into one disbelief, and then
 //! the two with the mixed rule: a fixed, order-independent result.
+//!
+//! [`softmax`] turns the beliefs of the candidate grasps into a distribution (see
+//! `inference.rs`).
 
 use serde::Serialize;
 
@@ -88,6 +91,32 @@ pub fn combine_all(cfs: impl IntoIterator<Item = f64>) -> Belief {
     }
 }
 
+/// The beliefs as a distribution: `exp(k b_i) / sum_j exp(k b_j)` over the entries that are
+/// `Some` (the eligible grasps); `None` entries get 0. All zeros when no entry is `Some`. The
+/// largest belief is subtracted before exponentiating, so no sharpness overflows.
+pub fn softmax(beliefs: &[Option<f64>], sharpness: f64) -> Vec<f64> {
+    let k = if sharpness.is_finite() {
+        sharpness.max(0.0)
+    } else {
+        0.0
+    };
+    let top = beliefs
+        .iter()
+        .flatten()
+        .map(|b| clamp(*b))
+        .fold(f64::NEG_INFINITY, f64::max);
+    if top == f64::NEG_INFINITY {
+        return vec![0.0; beliefs.len()];
+    }
+    let weights: Vec<f64> = beliefs
+        .iter()
+        .map(|b| b.map_or(0.0, |b| (k * (clamp(b) - top)).exp()))
+        .collect();
+    // The top entry has weight 1, so the sum is at least 1.
+    let sum: f64 = weights.iter().sum();
+    weights.into_iter().map(|w| w / sum).collect()
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -132,7 +161,51 @@ mod tests {
         assert!(close(b.value, -0.2));
     }
 
+    #[test]
+    fn softmax_worked_values() {
+        // Equal beliefs share equally; the ineligible entry gets nothing.
+        let p = softmax(&[Some(0.5), None, Some(0.5)], 4.0);
+        assert!(close(p[0], 0.5) && close(p[1], 0.0) && close(p[2], 0.5));
+        // Beliefs 1 and 0 with k = ln 3: weights 3 and 1.
+        let p = softmax(&[Some(1.0), Some(0.0)], 3f64.ln());
+        assert!(close(p[0], 0.75) && close(p[1], 0.25));
+        // k = 0 ignores the beliefs.
+        let p = softmax(&[Some(0.9), Some(-0.9), Some(0.1), Some(0.0)], 0.0);
+        assert!(p.iter().all(|x| close(*x, 0.25)));
+        assert_eq!(softmax(&[None, None], 4.0), vec![0.0, 0.0]);
+        assert!(softmax(&[], 4.0).is_empty());
+    }
+
     proptest! {
+        #[test]
+        fn softmax_is_a_distribution_ordered_as_the_beliefs(
+            xs in proptest::collection::vec(proptest::option::weighted(0.8, -1.0f64..=1.0), 1..40),
+            k in 0.0f64..50.0,
+        ) {
+            let p = softmax(&xs, k);
+            prop_assert_eq!(p.len(), xs.len());
+            let eligible: f64 = p.iter().zip(&xs).filter(|(_, b)| b.is_some()).map(|(p, _)| *p).sum();
+            if xs.iter().any(Option::is_some) {
+                prop_assert!((eligible - 1.0).abs() < 1e-9, "sum {}", eligible);
+            }
+            for (pi, bi) in p.iter().zip(&xs) {
+                prop_assert!((0.0..=1.0).contains(pi));
+                if bi.is_none() {
+                    prop_assert_eq!(*pi, 0.0);
+                }
+            }
+            // A higher belief never gets a lower probability.
+            for (pa, ba) in p.iter().zip(&xs) {
+                for (pb, bb) in p.iter().zip(&xs) {
+                    if let (Some(a), Some(b)) = (ba, bb)
+                        && a > b
+                    {
+                        prop_assert!(pa >= pb);
+                    }
+                }
+            }
+        }
+
         #[test]
         fn combination_stays_in_range_and_commutes(a in -1.0f64..=1.0, b in -1.0f64..=1.0) {
             let c = combine(a, b);

@@ -9,7 +9,9 @@ use serde::Serialize;
 use crate::units::format_number;
 
 use super::cf::Belief;
-use super::inference::{EvidenceItem, Exclusion, Inference, NodeBelief, RankedGrasp, Realisation};
+use super::inference::{
+    Counterpart, EvidenceItem, Exclusion, Inference, NodeBelief, RankedGrasp, Realisation,
+};
 use super::trace::{Failure, Firing};
 use super::value::{Location, Name, NodeRef, Provenance};
 
@@ -30,10 +32,15 @@ pub struct Why {
     /// Node names from the root down.
     pub path: Vec<Name>,
     pub belief: Belief,
+    /// The grasp's share of the distribution over the eligible grasps (`None` for an internal
+    /// node).
+    pub probability: Option<f64>,
     /// Rank among the grasps (`None` for an internal node).
     pub rank: Option<u32>,
     /// Number of grasps ranked.
     pub of: u32,
+    /// The same node in the other taxonomies.
+    pub mapped: Vec<Counterpart>,
     pub chosen: bool,
     pub realisation: Option<Realisation>,
     pub hand: Option<String>,
@@ -167,10 +174,26 @@ impl Inference {
     }
 
     fn evidence_on_path(&self, b: &NodeBelief) -> Vec<EvidenceItem> {
-        self.path_beliefs(b)
-            .into_iter()
-            .flat_map(|n| n.evidence.iter().cloned())
-            .collect()
+        evidence_of(&self.path_beliefs(b))
+    }
+
+    /// Every exclusion counted for the node, nearest first: on the node and its ancestors, then
+    /// on the nodes of other taxonomies they map to.
+    fn exclusions_on_path(&self, b: &NodeBelief) -> Vec<Exclusion> {
+        let path = self.path_beliefs(b);
+        let mut out: Vec<Exclusion> = path
+            .iter()
+            .rev()
+            .flat_map(|n| n.exclusions.iter().cloned())
+            .collect();
+        for n in path.iter().rev() {
+            for x in &n.mapped_exclusions {
+                if !out.contains(x) {
+                    out.push(x.clone());
+                }
+            }
+        }
+        out
     }
 
     fn rank_of(&self, node: &NodeRef) -> Option<&RankedGrasp> {
@@ -212,9 +235,7 @@ impl Inference {
         let b = self.require(node)?;
         let evidence = self.evidence_on_path(b);
         let mut numbers: BTreeSet<u32> = evidence.iter().map(|e| e.firing).collect();
-        for n in self.path_beliefs(b) {
-            numbers.extend(n.exclusions.iter().map(|x| x.firing));
-        }
+        numbers.extend(self.exclusions_on_path(b).iter().map(|x| x.firing));
         let (firings, supporting) = self.firings_with_support(&numbers);
         let ranked = self.rank_of(&b.node);
         Ok(Why {
@@ -227,8 +248,10 @@ impl Inference {
                 .map(|n| n.node.node.clone())
                 .collect(),
             belief: b.belief,
+            probability: ranked.map(|g| g.probability),
             rank: ranked.map(|g| g.rank),
             of: u32::try_from(self.ranked.len()).unwrap_or(u32::MAX),
+            mapped: b.mapped.clone(),
             chosen: self.chosen.as_ref().is_some_and(|c| c.node == b.node),
             realisation: ranked.map(|g| g.realisation),
             hand: self.hand.clone(),
@@ -257,17 +280,16 @@ impl Inference {
             if !b.is_grasp && ranked.is_none() {
                 reasons.push(WhyNotReason::NotAGrasp);
             }
-            // Every exclusion on the node and its ancestors, nearest first.
-            for n in self.path_beliefs(b).into_iter().rev() {
-                for x in &n.exclusions {
-                    reasons.push(WhyNotReason::Excluded {
-                        exclusion: x.clone(),
-                        rationale: self
-                            .trace
-                            .rule(&x.rule)
-                            .and_then(|r| r.info.rationale.clone()),
-                    });
-                }
+            // Every exclusion on the node and its ancestors, nearest first, then those on the
+            // nodes they map to.
+            for x in self.exclusions_on_path(b) {
+                reasons.push(WhyNotReason::Excluded {
+                    rationale: self
+                        .trace
+                        .rule(&x.rule)
+                        .and_then(|r| r.info.rationale.clone()),
+                    exclusion: x,
+                });
             }
             if let Some(g) = ranked {
                 if g.realisation == Realisation::NotRealisable {
@@ -310,7 +332,11 @@ impl Inference {
             }
         }
         if !is_chosen {
-            let path: Vec<&NodeRef> = self.path_beliefs(b).into_iter().map(|n| &n.node).collect();
+            let beliefs = self.path_beliefs(b);
+            let path: Vec<&NodeRef> = beliefs
+                .iter()
+                .flat_map(|n| std::iter::once(&n.node).chain(n.mapped_sources.iter()))
+                .collect();
             for r in &self.trace.rules {
                 if !r.fired.is_empty() {
                     continue;
@@ -360,10 +386,7 @@ impl Inference {
             .take_while(|(x, y)| x.node == y.node)
             .map(|(x, _)| *x)
             .collect();
-        let shared: Vec<EvidenceItem> = common
-            .iter()
-            .flat_map(|n| n.evidence.iter().cloned())
-            .collect();
+        let shared = evidence_of(&common);
         let side = |n: &NodeBelief, path: &[&NodeBelief]| {
             let g = self.rank_of(&n.node);
             Side {
@@ -374,10 +397,9 @@ impl Inference {
                 rank: g.map(|g| g.rank),
                 realisation: g.map(|g| g.realisation),
                 excluded_by: n.excluded_by.clone(),
-                evidence: path
-                    .iter()
-                    .skip(common.len())
-                    .flat_map(|p| p.evidence.iter().cloned())
+                evidence: evidence_of(path.get(common.len()..).unwrap_or(&[]))
+                    .into_iter()
+                    .filter(|e| !shared.contains(e))
                     .collect(),
             }
         };
@@ -393,6 +415,20 @@ impl Inference {
             verdict,
         })
     }
+}
+
+/// The evidence counted for a path of nodes, root first: each node's own, then what its
+/// mappings to other taxonomies add; each piece once.
+fn evidence_of(path: &[&NodeBelief]) -> Vec<EvidenceItem> {
+    let mut out: Vec<EvidenceItem> = Vec::new();
+    for n in path {
+        for e in n.evidence.iter().chain(n.mapped_evidence.iter()) {
+            if !out.contains(e) {
+                out.push(e.clone());
+            }
+        }
+    }
+    out
 }
 
 /// Why the higher-ranked of two equally believed grasps won.

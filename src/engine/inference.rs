@@ -2,16 +2,32 @@
 //! parameters, notes, facts with provenance and the trace. Plain data (Serialize), independent of
 //! the program and working memory that produced it.
 //!
+//! The choice taxonomy: `RunOptions::taxonomy` (`--taxonomy`), else the hand's `taxonomy` fact,
+//! else the primary one (`cutkosky`).
+//!
 //! Belief: a node's belief combines (with [`super::cf::combine_all`]) the certainty factors of
 //! all evidence on the node itself and on every one of its ancestors. So `suggest
 //! cutkosky.precision cf 0.6` counts for every precision grasp, and evidence on one grasp adds
-//! to it.
+//! to it. Across taxonomies (`Taxonomies::evidence_sources`): evidence on a node the node or an
+//! ancestor maps to (`cutkosky: cutkosky.tripod` in feix.tax), and on that node's ancestors,
+//! counts too, each piece once. So a Feix grasp counts the evidence of its Cutkosky grasp.
 //!
-//! Exclusion: `rule_out N` excludes N and every node below it.
+//! Probability: the belief is the strength of the evidence, and MYCIN's combination over a
+//! grasp and its ancestors saturates (three pieces of 0.5 give 0.875). To read the grasps as a
+//! distribution, each eligible grasp gets `probability = exp(k b) / sum over eligible grasps of
+//! exp(k b)` (a softmax of the beliefs b with sharpness k: `planner.belief_sharpness` when a rule
+//! or the problem sets it, else `RunOptions::belief_sharpness`, default
+//! [`DEFAULT_BELIEF_SHARPNESS`]). Grasps that are excluded or that the hand cannot form get 0.
+//! The probabilities of the eligible grasps sum to 1; they are strictly increasing in the
+//! belief, so ranking by them is ranking by belief.
+//!
+//! Exclusion: `rule_out N` excludes N and every node below it, and every node whose evidence
+//! sources include N (a Feix grasp mapped below a ruled-out Cutkosky node).
 //!
 //! Realisation: the hand's `realises` and `approximates` facts list nodes; a grasp is realised
-//! (or approximated) if it, or one of its ancestors, is listed. A hand listing neither is taken
-//! to realise every grasp (with a warning).
+//! (or approximated) if it, or one of its ancestors, is listed, or the grasp it maps to in
+//! another taxonomy (or one of that grasp's ancestors) is (`Taxonomies::realisation_sources`).
+//! A hand listing neither is taken to realise every grasp (with a warning).
 //!
 //! Ranking of the grasps (nodes declared `grasp`): first those the hand realises or approximates
 //! and that are not excluded ("eligible"); within each group by belief (highest first), then
@@ -22,7 +38,7 @@ use std::sync::Arc;
 
 use serde::Serialize;
 
-use crate::taxonomy::{NodeId, Taxonomy};
+use crate::taxonomy::{NodeId, Taxonomies, Taxonomy};
 
 use super::cf::{Belief, combine_all};
 use super::run::{EngineError, Note, RunOptions, Session};
@@ -85,9 +101,50 @@ pub struct NodeBelief {
     pub evidence: Vec<EvidenceItem>,
     /// Every `rule_out` naming this node itself, in firing order.
     pub exclusions: Vec<Exclusion>,
-    /// The nearest exclusion on the node or an ancestor (the first by firing on that node).
+    /// The nearest exclusion on the node or an ancestor (the first by firing on that node);
+    /// else the first, by firing, on a node of another taxonomy it maps to.
     pub excluded_by: Option<Exclusion>,
+    /// Evidence on the nodes of other taxonomies that this node itself maps to (and their
+    /// ancestors), in firing order; counted in `belief`.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub mapped_evidence: Vec<EvidenceItem>,
+    /// Exclusions of those nodes, in firing order.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
+    pub mapped_exclusions: Vec<Exclusion>,
+    /// The nodes of other taxonomies this node is the same as (`cutkosky.tripod` for
+    /// `feix.tripod`).
+    pub mapped: Vec<Counterpart>,
+    /// The nodes of other taxonomies whose evidence this node's own mappings add (those of its
+    /// parent not repeated), for why-not's rules that did not fire.
+    #[serde(skip)]
+    pub mapped_sources: Vec<NodeRef>,
 }
+
+/// The same node in another taxonomy.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct Counterpart {
+    pub node: NodeRef,
+    pub label: Option<Name>,
+    pub number: Option<u32>,
+}
+
+impl std::fmt::Display for Counterpart {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        write!(f, "{}", self.node)?;
+        if let Some(l) = &self.label {
+            write!(f, " \"{l}\"")?;
+        }
+        if let Some(n) = self.number {
+            write!(f, " (#{n})")?;
+        }
+        Ok(())
+    }
+}
+
+/// The softmax sharpness k of the grasps' probabilities when neither the rules nor the caller
+/// set one: a grasp with belief 0.5 more than another is e^2 = 7.4 times as probable (the
+/// calibration against human grasp choices may fit another; docs/KNOWLEDGE.md).
+pub const DEFAULT_BELIEF_SHARPNESS: f64 = 4.0;
 
 /// One grasp in the ranking.
 #[derive(Clone, Debug, Serialize)]
@@ -98,12 +155,16 @@ pub struct RankedGrasp {
     pub label: Name,
     pub number: Option<u32>,
     pub belief: f64,
+    /// The share of the distribution over the eligible grasps (0 when not eligible).
+    pub probability: f64,
     /// Node names from the root down to the grasp.
     pub path: Arc<[Name]>,
     pub realisation: Realisation,
     pub excluded: bool,
     /// Realisable and not excluded.
     pub eligible: bool,
+    /// The same grasp in the other taxonomies (empty when it has none there).
+    pub mapped: Vec<Counterpart>,
 }
 
 /// The chosen grasp.
@@ -113,8 +174,11 @@ pub struct Choice {
     pub label: Name,
     pub number: Option<u32>,
     pub belief: f64,
+    pub probability: f64,
     pub path: Arc<[Name]>,
     pub realisation: Realisation,
+    /// The same grasp in the other taxonomies.
+    pub mapped: Vec<Counterpart>,
 }
 
 /// Counts for benchmarks and curiosity.
@@ -137,6 +201,8 @@ pub struct Inference {
     pub no_choice: Option<String>,
     /// Every grasp of the taxonomy, best first.
     pub ranked: Vec<RankedGrasp>,
+    /// The softmax sharpness k the probabilities were computed with.
+    pub belief_sharpness: f64,
     /// Every node of the taxonomy, in declaration order.
     pub nodes: Vec<NodeBelief>,
     /// `planner.*` facts (defaults and the values rules set).
@@ -153,7 +219,9 @@ pub struct Inference {
     pub display: std::sync::Arc<super::shown::SlotDisplay>,
 }
 
-fn node_list(tax: &Taxonomy, v: Option<&Value>) -> Option<Vec<NodeId>> {
+/// The nodes a hand's `realises` or `approximates` list names, in any taxonomy, as (taxonomy
+/// index, node) pairs; `None` when the hand has no such fact.
+fn node_list(taxes: &Taxonomies, v: Option<&Value>) -> Option<Vec<(usize, NodeId)>> {
     let v = v?;
     let items: Vec<&Value> = match v {
         Value::List(xs) => xs.iter().collect(),
@@ -163,10 +231,29 @@ fn node_list(tax: &Taxonomy, v: Option<&Value>) -> Option<Vec<NodeId>> {
         items
             .into_iter()
             .filter_map(|i| i.as_node())
-            .filter(|n| *n.taxonomy == *tax.name())
-            .filter_map(|n| tax.by_name(&n.node))
+            .filter_map(|n| {
+                let ti = taxes.index_of(&n.taxonomy)?;
+                let id = taxes.at(ti)?.by_name(&n.node)?;
+                Some((ti, id))
+            })
             .collect(),
     )
+}
+
+/// The nodes of other taxonomies that node `id` of `tax` is the same as.
+fn counterparts(taxes: &Taxonomies, tax: &Taxonomy, id: NodeId) -> Vec<Counterpart> {
+    taxes
+        .counterparts(tax.name(), id)
+        .into_iter()
+        .map(|(u, m)| {
+            let node = u.node(m);
+            Counterpart {
+                node: NodeRef::new(u.name(), &node.name),
+                label: node.label.as_deref().map(Name::from),
+                number: node.number,
+            }
+        })
+        .collect()
 }
 
 fn fact_value<'a>(s: &'a Session<'_>, kind: &str, slot: &str) -> Option<&'a Value> {
@@ -183,7 +270,12 @@ pub(crate) fn build(
     consume: bool,
 ) -> Result<Inference, EngineError> {
     let taxes = s.prog.taxonomies.clone();
-    let tax = match &opts.taxonomy {
+    // The hand may say which taxonomy its answers are in (`taxonomy: feix` in hands.facts).
+    let hand_taxonomy = fact_value(s, "hand", "taxonomy").and_then(|v| match v {
+        Value::Node(n) => Some(n.taxonomy.to_string()),
+        other => other.as_text().map(str::to_string),
+    });
+    let tax = match opts.taxonomy.as_ref().or(hand_taxonomy.as_ref()) {
         Some(name) => taxes
             .get(name)
             .ok_or_else(|| EngineError::UnknownTaxonomy {
@@ -210,13 +302,15 @@ pub(crate) fn build(
     };
     let mut warnings = s.warnings.clone();
 
-    let n = tax.len();
-    let mut own: Vec<Vec<EvidenceItem>> = vec![Vec::new(); n];
+    // Evidence and exclusions of every taxonomy, by (taxonomy index, node index): mappings let
+    // one taxonomy's evidence count in another.
+    let mut own: Vec<Vec<Vec<EvidenceItem>>> =
+        taxes.iter().map(|t| vec![Vec::new(); t.len()]).collect();
     for e in &s.evidence {
-        if *e.target.node.taxonomy != *tax.name() {
+        let Some(ti) = taxes.index_of(&e.target.node.taxonomy) else {
             continue;
-        }
-        if let Some(slot) = own.get_mut(e.target.id.index()) {
+        };
+        if let Some(slot) = own.get_mut(ti).and_then(|t| t.get_mut(e.target.id.index())) {
             slot.push(EvidenceItem {
                 node: e.target.node.clone(),
                 cf: e.cf,
@@ -225,15 +319,19 @@ pub(crate) fn build(
             });
         }
     }
-    for items in &mut own {
+    for items in own.iter_mut().flatten() {
         items.sort_by_key(|i| i.firing);
     }
-    let mut own_excl: Vec<Vec<Exclusion>> = vec![Vec::new(); n];
+    let mut own_excl: Vec<Vec<Vec<Exclusion>>> =
+        taxes.iter().map(|t| vec![Vec::new(); t.len()]).collect();
     for x in &s.exclusions {
-        if *x.target.node.taxonomy != *tax.name() {
+        let Some(ti) = taxes.index_of(&x.target.node.taxonomy) else {
             continue;
-        }
-        if let Some(slot) = own_excl.get_mut(x.target.id.index()) {
+        };
+        if let Some(slot) = own_excl
+            .get_mut(ti)
+            .and_then(|t| t.get_mut(x.target.id.index()))
+        {
             slot.push(Exclusion {
                 node: x.target.node.clone(),
                 rule: rule_name(s, x.rule),
@@ -251,24 +349,74 @@ pub(crate) fn build(
             });
         }
     }
+    let ti = taxes.index_of(tax.name()).unwrap_or(0);
+    let evidence_at = |t: usize, id: NodeId| -> &[EvidenceItem] {
+        own.get(t)
+            .and_then(|v| v.get(id.index()))
+            .map(Vec::as_slice)
+            .unwrap_or(&[])
+    };
+    let exclusions_at = |t: usize, id: NodeId| -> &[Exclusion] {
+        own_excl
+            .get(t)
+            .and_then(|v| v.get(id.index()))
+            .map(Vec::as_slice)
+            .unwrap_or(&[])
+    };
 
+    let n = tax.len();
     let mut nodes = Vec::with_capacity(n);
     let mut beliefs = vec![Belief::NONE; n];
     let mut excluded: Vec<Option<Exclusion>> = vec![None; n];
+    let mut mapped_of: Vec<Vec<Counterpart>> = vec![Vec::new(); n];
     for id in tax.nodes() {
         let path = tax.path_to_root(id);
-        let cfs = path
-            .iter()
-            .flat_map(|p| own.get(p.index()).into_iter().flatten().map(|e| e.cf));
-        let belief = combine_all(cfs);
+        let sources = taxes.evidence_sources(tax.name(), id);
+        let belief = combine_all(
+            sources
+                .iter()
+                .flat_map(|(t, m)| evidence_at(*t, *m).iter().map(|e| e.cf)),
+        );
+        // What the node's own mappings add: the sources its parent does not already have.
+        let parent_sources = tax
+            .parent(id)
+            .map(|p| taxes.evidence_sources(tax.name(), p))
+            .unwrap_or_default();
+        let mut mapped_evidence: Vec<EvidenceItem> = Vec::new();
+        let mut mapped_exclusions: Vec<Exclusion> = Vec::new();
+        let mut mapped_sources: Vec<NodeRef> = Vec::new();
+        for (t, m) in &sources {
+            if *t == ti || parent_sources.contains(&(*t, *m)) {
+                continue;
+            }
+            if let Some(u) = taxes.at(*t) {
+                mapped_sources.push(NodeRef::new(u.name(), u.name_of(*m)));
+            }
+            mapped_evidence.extend(evidence_at(*t, *m).iter().cloned());
+            mapped_exclusions.extend(exclusions_at(*t, *m).iter().cloned());
+        }
+        mapped_evidence.sort_by_key(|e| e.firing);
+        mapped_exclusions.sort_by_key(|x| x.firing);
         let excl = path
             .iter()
-            .find_map(|p| own_excl.get(p.index()).and_then(|x| x.first()).cloned());
+            .find_map(|p| exclusions_at(ti, *p).first().cloned())
+            .or_else(|| {
+                sources
+                    .iter()
+                    .filter(|(t, _)| *t != ti)
+                    .flat_map(|(t, m)| exclusions_at(*t, *m).iter())
+                    .min_by_key(|x| x.firing)
+                    .cloned()
+            });
         if let Some(b) = beliefs.get_mut(id.index()) {
             *b = belief;
         }
         if let Some(x) = excluded.get_mut(id.index()) {
             x.clone_from(&excl);
+        }
+        let mapped = counterparts(&taxes, tax, id);
+        if let Some(m) = mapped_of.get_mut(id.index()) {
+            m.clone_from(&mapped);
         }
         let node = tax.node(id);
         nodes.push(NodeBelief {
@@ -279,9 +427,13 @@ pub(crate) fn build(
             depth: tax.depth(id),
             is_grasp: node.is_grasp,
             belief,
-            evidence: own.get(id.index()).cloned().unwrap_or_default(),
-            exclusions: own_excl.get(id.index()).cloned().unwrap_or_default(),
+            evidence: evidence_at(ti, id).to_vec(),
+            exclusions: exclusions_at(ti, id).to_vec(),
             excluded_by: excl,
+            mapped_evidence,
+            mapped_exclusions,
+            mapped,
+            mapped_sources,
         });
     }
 
@@ -294,8 +446,8 @@ pub(crate) fn build(
                 .and_then(|h| s.mem.entity_ref(*h))
                 .map(|e| e.name.to_string())
         });
-    let realises = node_list(tax, fact_value(s, "hand", "realises"));
-    let approximates = node_list(tax, fact_value(s, "hand", "approximates"));
+    let realises = node_list(&taxes, fact_value(s, "hand", "realises"));
+    let approximates = node_list(&taxes, fact_value(s, "hand", "approximates"));
     let assume_all = realises.is_none() && approximates.is_none();
     if assume_all {
         warnings.push(format!(
@@ -306,9 +458,10 @@ pub(crate) fn build(
     let realises = realises.unwrap_or_default();
     let approximates = approximates.unwrap_or_default();
     let realisation = |g: NodeId| {
-        if assume_all || realises.iter().any(|r| tax.is_ancestor_or_self(*r, g)) {
+        let sources = taxes.realisation_sources(tax.name(), g);
+        if assume_all || sources.iter().any(|src| realises.contains(src)) {
             Realisation::Realised
-        } else if approximates.iter().any(|r| tax.is_ancestor_or_self(*r, g)) {
+        } else if sources.iter().any(|src| approximates.contains(src)) {
             Realisation::Approximated
         } else {
             Realisation::NotRealisable
@@ -332,6 +485,7 @@ pub(crate) fn build(
         })
         .collect();
     // Beliefs are compared at 1e-9 so that equal evidence reached by different float paths ties.
+    // The probability is strictly increasing in the belief, so this is also its order.
     let quant = |b: f64| (b * 1e9).round() as i64;
     cands.sort_by_key(|c| {
         let eligible = !c.excluded && c.realisation != Realisation::NotRealisable;
@@ -343,6 +497,16 @@ pub(crate) fn build(
             tax.order(c.id),
         )
     });
+    let sharpness = fact_value(s, "planner", "belief_sharpness")
+        .and_then(Value::as_quantity)
+        .map(|q| q.value)
+        .filter(|k| k.is_finite() && *k >= 0.0)
+        .unwrap_or(opts.belief_sharpness);
+    let eligible_beliefs: Vec<Option<f64>> = cands
+        .iter()
+        .map(|c| (!c.excluded && c.realisation != Realisation::NotRealisable).then_some(c.belief))
+        .collect();
+    let probabilities = super::cf::softmax(&eligible_beliefs, sharpness);
     let path_names = |id: NodeId| -> Arc<[Name]> {
         names
             .paths
@@ -352,8 +516,9 @@ pub(crate) fn build(
     };
     let ranked: Vec<RankedGrasp> = cands
         .iter()
+        .zip(&probabilities)
         .enumerate()
-        .map(|(i, c)| {
+        .map(|(i, (c, p))| {
             let node = tax.node(c.id);
             RankedGrasp {
                 rank: u32::try_from(i + 1).unwrap_or(u32::MAX),
@@ -361,10 +526,12 @@ pub(crate) fn build(
                 label: at(&names.display, c.id),
                 number: node.number,
                 belief: c.belief,
+                probability: *p,
                 path: path_names(c.id),
                 realisation: c.realisation,
                 excluded: c.excluded,
                 eligible: !c.excluded && c.realisation != Realisation::NotRealisable,
+                mapped: mapped_of.get(c.id.index()).cloned().unwrap_or_default(),
             }
         })
         .collect();
@@ -375,8 +542,10 @@ pub(crate) fn build(
                 label: top.label.clone(),
                 number: top.number,
                 belief: top.belief,
+                probability: top.probability,
                 path: top.path.clone(),
                 realisation: top.realisation,
+                mapped: top.mapped.clone(),
             }),
             None,
         ),
@@ -481,6 +650,7 @@ pub(crate) fn build(
         chosen,
         no_choice,
         ranked,
+        belief_sharpness: sharpness,
         nodes,
         planner,
         notes,

@@ -30,6 +30,24 @@ pub fn belief_cell(v: f64) -> String {
     }
 }
 
+/// A probability as a person reads it: three decimals, or `< 0.001` for a small nonzero one.
+pub fn probability_text(p: f64) -> String {
+    if p > 0.0 && p < 0.0005 {
+        "< 0.001".to_string()
+    } else {
+        format!("{p:.3}")
+    }
+}
+
+/// The counterparts of a node in the other taxonomies, `, `-separated.
+pub fn mapped_text(mapped: &[super::inference::Counterpart]) -> String {
+    mapped
+        .iter()
+        .map(|m| m.to_string())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 fn node_title(node: &NodeRef, label: Option<&str>, number: Option<u32>) -> String {
     let mut s = node.to_string();
     if let Some(l) = label {
@@ -250,6 +268,9 @@ impl fmt::Display for Why {
             node_title(&self.node, self.label.as_deref(), self.number),
             num(self.belief.value)
         )?;
+        if let Some(p) = self.probability {
+            write!(f, ", probability {}", probability_text(p))?;
+        }
         if let Some(r) = self.rank {
             write!(f, ", ranked {r} of {}", self.of)?;
         }
@@ -273,6 +294,9 @@ impl fmt::Display for Why {
                 .collect::<Vec<_>>()
                 .join(" > ")
         )?;
+        if !self.mapped.is_empty() {
+            writeln!(f, "same as: {}", mapped_text(&self.mapped))?;
+        }
         if let Some(x) = &self.excluded_by {
             writeln!(
                 f,
@@ -476,6 +500,14 @@ impl Default for TextOptions {
     }
 }
 
+fn status_text(g: &super::inference::RankedGrasp) -> String {
+    let mut status = g.realisation.to_string();
+    if g.excluded {
+        status.push_str(", excluded");
+    }
+    status
+}
+
 /// The `choose` report: the choice, the ranking, planner parameters, notes, the explanation.
 pub fn inference_text(inf: &Inference, opts: &TextOptions) -> String {
     let mut s = String::new();
@@ -492,7 +524,13 @@ pub fn inference_text(inf: &Inference, opts: &TextOptions) -> String {
             if let Some(n) = c.number {
                 let _ = write!(s, " (#{n})");
             }
-            let _ = writeln!(s, ", belief {}, {}", num(c.belief), c.realisation);
+            let _ = writeln!(
+                s,
+                ", belief {}, probability {}, {}",
+                num(c.belief),
+                probability_text(c.probability),
+                c.realisation
+            );
             if c.realisation == Realisation::Approximated {
                 let _ = writeln!(
                     s,
@@ -505,6 +543,11 @@ pub fn inference_text(inf: &Inference, opts: &TextOptions) -> String {
                 "  path: {}",
                 c.path.iter().map(|p| &**p).collect::<Vec<_>>().join(" > ")
             );
+            if !c.mapped.is_empty() {
+                let _ = writeln!(s, "  same as: {}", mapped_text(&c.mapped));
+            } else if inf.ranked.iter().any(|g| !g.mapped.is_empty()) {
+                let _ = writeln!(s, "  same as: none (the other taxonomies lack this grasp)");
+            }
         }
         None => {
             let _ = writeln!(
@@ -521,22 +564,51 @@ pub fn inference_text(inf: &Inference, opts: &TextOptions) -> String {
         .take(if opts.top == 0 { usize::MAX } else { opts.top })
         .collect();
     if !shown.is_empty() {
-        let _ = writeln!(s, "ranking:");
         let width = shown.iter().map(|g| g.node.node.len()).max().unwrap_or(0);
+        // The same-as column only when some grasp has a counterpart in another taxonomy.
+        let any_mapped = inf.ranked.iter().any(|g| !g.mapped.is_empty());
+        let status_width = shown
+            .iter()
+            .map(|g| status_text(g).len())
+            .max()
+            .unwrap_or(0);
+        let _ = writeln!(s, "ranking:");
+        let header = format!(
+            "  {:>2}  {:<4} {:<width$}  {:>7}  {:>11}  {:<status_width$}{}",
+            "",
+            "",
+            "grasp",
+            "belief",
+            "probability",
+            "status",
+            if any_mapped { "  same as" } else { "" },
+        );
+        let _ = writeln!(s, "{}", header.trim_end());
         for g in shown {
             let number = g.number.map(|n| format!("#{n}")).unwrap_or_default();
-            let mut status = g.realisation.to_string();
-            if g.excluded {
-                status.push_str(", excluded");
-            }
-            let _ = writeln!(
-                s,
-                "  {:>2}. {:<4} {:<width$}  {:>7}  {status}",
+            let status = status_text(g);
+            let mut line = format!(
+                "  {:>2}. {:<4} {:<width$}  {:>7}  {:>11}  {status:<status_width$}",
                 g.rank,
                 number,
                 g.node.node,
-                belief_cell(g.belief)
+                belief_cell(g.belief),
+                probability_text(g.probability),
             );
+            if any_mapped {
+                let same = if g.mapped.is_empty() {
+                    "-".to_string()
+                } else {
+                    g.mapped
+                        .iter()
+                        .map(|m| m.node.to_string())
+                        .collect::<Vec<_>>()
+                        .join(", ")
+                };
+                line.push_str("  ");
+                line.push_str(&same);
+            }
+            let _ = writeln!(s, "{}", line.trim_end());
         }
     }
     if !inf.planner.is_empty() {

@@ -44,6 +44,9 @@ pub struct RunOptions {
     pub taxonomy: Option<String>,
     /// A grasp is chosen only if its belief exceeds this (default 0: some positive evidence).
     pub min_belief: f64,
+    /// The softmax sharpness k of the grasps' probabilities, unless the rules or the problem
+    /// set `planner.belief_sharpness` (see `inference.rs`).
+    pub belief_sharpness: f64,
 }
 
 impl Default for RunOptions {
@@ -52,6 +55,7 @@ impl Default for RunOptions {
             firing_limit: 1000,
             taxonomy: None,
             min_belief: 0.0,
+            belief_sharpness: super::inference::DEFAULT_BELIEF_SHARPNESS,
         }
     }
 }

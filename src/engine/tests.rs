@@ -1520,3 +1520,34 @@ fn a_failed_comparison_prints_both_sides_as_its_fact_prints() {
         "task.dexterity is 60%, needs >= 70%; and task.dexterity is 60%, not in 30% .. 50%"
     );
 }
+
+#[test]
+fn probabilities_are_the_softmax_of_the_eligible_beliefs() {
+    let inf = explained();
+    assert_eq!(
+        inf.belief_sharpness,
+        super::inference::DEFAULT_BELIEF_SHARPNESS
+    );
+    let k = inf.belief_sharpness;
+    let eligible: Vec<&super::RankedGrasp> = inf.ranked.iter().filter(|g| g.eligible).collect();
+    let z: f64 = eligible.iter().map(|g| (k * g.belief).exp()).sum();
+    for g in &inf.ranked {
+        let want = if g.eligible {
+            (k * g.belief).exp() / z
+        } else {
+            0.0
+        };
+        assert!((g.probability - want).abs() < 1e-12, "{}", g.node);
+    }
+    let total: f64 = inf.ranked.iter().map(|g| g.probability).sum();
+    assert!((total - 1.0).abs() < 1e-12);
+    // Medium wrap 0.8, large diameter 0.2, power sphere 0: e^3.2 / (e^3.2 + e^0.8 + 1).
+    let top = inf.chosen.as_ref().unwrap();
+    let closed = 3.2f64.exp() / (3.2f64.exp() + 0.8f64.exp() + 1.0);
+    assert!((top.probability - closed).abs() < 1e-12);
+    assert!(
+        eligible
+            .windows(2)
+            .all(|w| w[0].probability >= w[1].probability)
+    );
+}
