@@ -9,11 +9,8 @@ fn reference(name: &str) -> Option<PathBuf> {
     let p = PathBuf::from(env!("CARGO_MANIFEST_DIR"))
         .join("../shared/data/meshes/reference")
         .join(name);
-    let alt = PathBuf::from("/work/shared/data/meshes/reference").join(name);
-    for c in [p, alt] {
-        if c.exists() {
-            return Some(c);
-        }
+    if p.exists() {
+        return Some(p);
     }
     eprintln!(
         "skipped: reference mesh {name} not found (../shared/data/meshes/reference is absent)"
@@ -45,6 +42,48 @@ fn ycb_cracker_box_is_a_closed_box_with_parallel_faces() {
     let best = &pairs[0];
     assert!((best.width - 0.07).abs() < 0.006, "{}", best.width);
     assert!(best.overlap_area > 0.005);
+}
+
+#[test]
+fn ycb_cracker_box_scan_has_its_six_sides_and_rests_on_a_large_one() {
+    let Some(m) = load("ycb_CrackerBox.obj", 1.0) else {
+        return;
+    };
+    // The scan's sides are fans of triangles whose normals scatter by up to 15 degrees: the
+    // exact rule at 1 degree finds no face bigger than 50 cm^2 on a 164 x 213 mm side.
+    let exact = facets(m.mesh(), 1f64.to_radians());
+    assert!(exact[0].area < 0.006, "{}", exact[0].area);
+    let f = m.facets(1f64.to_radians());
+    let big: Vec<&Facet> = f.iter().filter(|f| f.area > 0.003).collect();
+    assert_eq!(
+        big.len(),
+        6,
+        "{:?}",
+        f.iter().take(10).map(|f| f.area).collect::<Vec<_>>()
+    );
+    // Largest first, two of each: 164 x 213, 71 x 213 and 71 x 164 mm, less the rounded edges
+    // (70 to 95% of the box's side).
+    let e = m.facts().extents;
+    let sides = [e[0] * e[1], e[0] * e[2], e[1] * e[2]];
+    for (i, f) in big.iter().enumerate() {
+        let want = sides[i / 2];
+        assert!(
+            f.area > 0.7 * want && f.area < 1.02 * want,
+            "facet {i}: {} of {want} m^2",
+            f.area
+        );
+    }
+    // It rests on a large side two times in three or more.
+    let poses = m.resting_poses().unwrap();
+    let total: f64 = poses.iter().map(|p| p.probability).sum();
+    assert!((total - 1.0).abs() < 1e-9);
+    let thin = m.oriented_box().axes[2];
+    let on_large: f64 = poses
+        .iter()
+        .filter(|p| nalgebra::Vector3::from(p.normal).dot(&thin).abs() > 0.99)
+        .map(|p| p.probability)
+        .sum();
+    assert!(on_large > 0.65, "{poses:?}");
 }
 
 #[test]

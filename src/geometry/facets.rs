@@ -1,10 +1,20 @@
-//! Planar facets: coplanar neighbouring triangles merged within an angle tolerance.
+//! Planar facets: coplanar neighbouring triangles merged within an angle tolerance, and on
+//! scanned meshes the noisy triangles of a flat side merged into the face a person sees.
 //!
 //! Seeds are taken in order of decreasing triangle area (ties by index); each facet grows
-//! breadth-first over edge adjacency, accepting a neighbour whose normal is within the tolerance
-//! of the facet's running area-weighted normal. Open and non-manifold edges stop the growth. Each
-//! facet carries its boundary as ordered loops of 3-D points: the outer loop first, counter-
-//! clockwise about the normal, then holes; points where the boundary runs straight are dropped.
+//! breadth-first over edge adjacency. A neighbour joins when its normal is within the angle
+//! tolerance of the facet's running area-weighted normal, or (the scan rule, [`FacetParams`])
+//! when its normal is within a wider noise angle and its three corners lie within a plane
+//! tolerance of the facet's plane (the running area-weighted normal through the running
+//! area-weighted centroid: the least-squares plane of the facet's area, up to the noise). The
+//! plane tolerance bounds how far a facet can wrap round a curved surface, so a rounded edge
+//! stays out of the face it bounds. Open and non-manifold edges stop the growth. Each facet
+//! carries its boundary as ordered loops of 3-D points: the outer loop first, counter-clockwise
+//! about the normal, then holes; points where the boundary runs straight are dropped.
+//!
+//! The scan rule is for scans only ([`FacetParams::for_mesh`]): a mesh is taken for one when
+//! most of its triangles fold both ways ([`rough_share`]). A smooth tessellation folds one way
+//! over a whole region, so its strips stay apart whatever their size.
 
 use nalgebra::{Point3, Vector3};
 
@@ -29,9 +39,115 @@ pub struct Facet {
     pub flatness: f64,
 }
 
-/// The planar facets of a mesh, largest first (ties by lowest triangle index).
+/// How facets grow (see the module documentation).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FacetParams {
+    /// A neighbour whose normal is within this of the facet's joins it (rad).
+    pub angle_tolerance: f64,
+    /// The scan rule: a neighbour whose normal is within `noise_angle` (rad) of the facet's
+    /// and whose corners lie within `plane_tolerance` (m) of its plane joins it too. Off when
+    /// `plane_tolerance` is 0.
+    pub noise_angle: f64,
+    pub plane_tolerance: f64,
+    /// Facets smaller than this (m^2) are left out; their boundaries are not traced.
+    pub min_area: f64,
+}
+
+/// The widest normal deviation the scan rule accepts (rad): a scan's triangles on a flat side
+/// scatter by up to about 15 degrees (the YCB cracker box: 95% of its area within 15 degrees).
+pub const SCAN_NOISE_ANGLE: f64 = 25.0 * std::f64::consts::PI / 180.0;
+/// A mesh is a scan when at least this share of its area is in rough triangles
+/// ([`rough_share`]).
+pub const SCAN_ROUGH_SHARE: f64 = 0.4;
+/// On a scan, the scan rule's plane tolerance as a share of the mesh's diagonal: a printed
+/// cardboard box's sides bow by a few millimetres.
+pub const SCAN_PLANE_SHARE: f64 = 0.015;
+
+/// Folds flatter than this (rad) are neither concave nor convex.
+const FOLD_EPSILON: f64 = 1e-3;
+
+impl FacetParams {
+    /// Coplanar triangles only, within `angle_tolerance` (rad).
+    pub fn exact(angle_tolerance: f64, min_area: f64) -> FacetParams {
+        FacetParams {
+            angle_tolerance,
+            noise_angle: angle_tolerance,
+            plane_tolerance: 0.0,
+            min_area,
+        }
+    }
+
+    /// The exact rule, and on a scan ([`rough_share`] at least [`SCAN_ROUGH_SHARE`]) the scan
+    /// rule too, with a plane tolerance of [`SCAN_PLANE_SHARE`] of the mesh's diagonal.
+    pub fn for_mesh(mesh: &Mesh, angle_tolerance: f64, min_area: f64) -> FacetParams {
+        let mut p = FacetParams::exact(angle_tolerance, min_area);
+        if rough_share(mesh) >= SCAN_ROUGH_SHARE {
+            let (lo, hi) = mesh.bounds();
+            p.noise_angle = SCAN_NOISE_ANGLE.max(angle_tolerance);
+            p.plane_tolerance = SCAN_PLANE_SHARE * (hi - lo).norm();
+        }
+        p
+    }
+}
+
+/// The share of the mesh's area in rough triangles: those with both a concave and a convex
+/// fold among their edges, each gentler than [`SCAN_NOISE_ANGLE`]. A scan's flat side folds up
+/// and down at random, so most of its triangles are rough; a tessellation of a smooth surface
+/// folds one way over a whole region (a cylinder's strips convex, a mug's inside concave), so
+/// almost none are.
+pub fn rough_share(mesh: &Mesh) -> f64 {
+    let tris = mesh.triangles();
+    let verts = mesh.vertices();
+    let cos_noise = SCAN_NOISE_ANGLE.cos();
+    let sin_eps = FOLD_EPSILON.sin();
+    let mut rough = 0.0;
+    let mut total = 0.0;
+    for (t, tri) in tris.iter().enumerate() {
+        let Some((n, area)) = mesh.normal_and_area(t) else {
+            continue;
+        };
+        total += area;
+        let (mut concave, mut convex) = (false, false);
+        for k in 0..3 {
+            let nb = mesh.adjacency()[t][k];
+            if nb == NO_NEIGHBOUR {
+                continue;
+            }
+            let Some((m, _)) = mesh.normal_and_area(nb as usize) else {
+                continue;
+            };
+            if n.dot(&m) < cos_noise {
+                continue;
+            }
+            let (Some(a), Some(b)) = (
+                verts.get(tri[k] as usize),
+                verts.get(tri[(k + 1) % 3] as usize),
+            ) else {
+                continue;
+            };
+            // Turning from n to m about the edge a->b (counter-clockwise about n): positive
+            // when the surface bends away from n (convex).
+            let Some(e) = (b - a).try_normalize(0.0) else {
+                continue;
+            };
+            let turn = n.cross(&m).dot(&e);
+            if turn > sin_eps {
+                convex = true;
+            } else if turn < -sin_eps {
+                concave = true;
+            }
+        }
+        if concave && convex {
+            rough += area;
+        }
+    }
+    if total > 0.0 { rough / total } else { 0.0 }
+}
+
+/// The planar facets of a mesh, largest first (ties by lowest triangle index): coplanar
+/// triangles only (the exact rule).
 pub fn facets(mesh: &Mesh, angle_tolerance: f64) -> Vec<Facet> {
-    facets_min_area(mesh, angle_tolerance, 0.0)
+    facets_with(mesh, &FacetParams::exact(angle_tolerance, 0.0))
 }
 
 /// The planar facets of at least `min_area` (m^2), largest first: the same facets as
@@ -39,6 +155,12 @@ pub fn facets(mesh: &Mesh, angle_tolerance: f64) -> Vec<Facet> {
 /// only for the facets kept, so on a finely curved mesh (thousands of one-triangle facets) this
 /// is many times faster.
 pub fn facets_min_area(mesh: &Mesh, angle_tolerance: f64, min_area: f64) -> Vec<Facet> {
+    facets_with(mesh, &FacetParams::exact(angle_tolerance, min_area))
+}
+
+/// The facets grown by `params`, largest first (ties by lowest triangle index).
+pub fn facets_with(mesh: &Mesh, params: &FacetParams) -> Vec<Facet> {
+    let min_area = params.min_area;
     let tris = mesh.triangles();
     let n = tris.len();
     let info: Vec<(Vector3<f64>, f64)> = (0..n)
@@ -46,7 +168,20 @@ pub fn facets_min_area(mesh: &Mesh, angle_tolerance: f64, min_area: f64) -> Vec<
         .collect();
     let mut order: Vec<usize> = (0..n).collect();
     order.sort_by(|&a, &b| info[b].1.total_cmp(&info[a].1).then(a.cmp(&b)));
-    let cos_tol = angle_tolerance.max(0.0).cos();
+    let cos_tol = params.angle_tolerance.max(0.0).cos();
+    let scan = params.plane_tolerance > 0.0;
+    let cos_noise = params
+        .noise_angle
+        .max(params.angle_tolerance)
+        .max(0.0)
+        .cos();
+    let plane_tol = params.plane_tolerance;
+    let verts = mesh.vertices();
+    let centre = |t: usize| {
+        mesh.corners(t)
+            .map(|[p, q, r]| (p.coords + q.coords + r.coords) / 3.0)
+            .unwrap_or_else(Vector3::zeros)
+    };
     let mut facet_of = vec![usize::MAX; n];
     let mut groups: Vec<Vec<usize>> = Vec::new();
     let mut queue = std::collections::VecDeque::new();
@@ -58,6 +193,8 @@ pub fn facets_min_area(mesh: &Mesh, angle_tolerance: f64, min_area: f64) -> Vec<
         let mut members = vec![seed];
         facet_of[seed] = id;
         let mut sum = info[seed].0 * info[seed].1;
+        let mut area = info[seed].1;
+        let mut moment = centre(seed) * info[seed].1;
         queue.clear();
         queue.push_back(seed);
         while let Some(t) = queue.pop_front() {
@@ -70,9 +207,21 @@ pub fn facets_min_area(mesh: &Mesh, angle_tolerance: f64, min_area: f64) -> Vec<
                     continue;
                 }
                 let mean = sum.try_normalize(0.0).unwrap_or(info[seed].0);
-                if info[nb].0.dot(&mean) >= cos_tol {
+                let c = info[nb].0.dot(&mean);
+                let joins = c >= cos_tol
+                    || (scan && c >= cos_noise && area > 0.0 && {
+                        let origin = moment / area;
+                        tris[nb].iter().all(|&v| {
+                            verts
+                                .get(v as usize)
+                                .is_some_and(|p| (p.coords - origin).dot(&mean).abs() <= plane_tol)
+                        })
+                    });
+                if joins {
                     facet_of[nb] = id;
                     sum += info[nb].0 * info[nb].1;
+                    area += info[nb].1;
+                    moment += centre(nb) * info[nb].1;
                     members.push(nb);
                     queue.push_back(nb);
                 }

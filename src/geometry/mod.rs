@@ -34,6 +34,7 @@ pub mod mesh;
 pub mod model;
 pub mod pairs;
 pub mod primitive;
+pub mod resting;
 pub mod sampling;
 pub mod scene;
 pub mod triples;
@@ -42,7 +43,10 @@ pub use antipodal::{AntipodalPair, AntipodalParams, antipodal_pairs, antipodal_t
 pub use approach::{approach_directions, approach_directions_every};
 pub use classify::{ClassScore, Classification, ShapeClass};
 pub use error::{GeometryError, GeometryWarning, MeshError};
-pub use facets::{Facet, facets, facets_min_area};
+pub use facets::{
+    Facet, FacetParams, SCAN_NOISE_ANGLE, SCAN_PLANE_SHARE, SCAN_ROUGH_SHARE, facets,
+    facets_min_area, facets_with, rough_share,
+};
 pub use frame::{BoxFacts, OrientedBox};
 pub use gripper::{
     CONTACT_TOLERANCE, GripPose, GripperPart, Interference, ParallelJaw, PlacedBox, interference,
@@ -58,6 +62,7 @@ pub use pairs::{
     min_pad_facet_area,
 };
 pub use primitive::Primitive;
+pub use resting::{HULL_FACE_TOLERANCE, HULL_PLANE_TOLERANCE, RestingPose, resting_poses};
 pub use sampling::{SurfaceSample, surface_samples};
 pub use scene::{
     Obstacle, ObstacleShape, Scene, SweepOutcome, SweepParams, SweepTarget, sweep_approach,

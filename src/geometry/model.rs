@@ -12,13 +12,14 @@ use super::cache::QueryCache;
 use super::classify::{ClassScore, Classification, ShapeClass, classify};
 use super::convert::{to_pose, to_pv};
 use super::error::{GeometryError, GeometryWarning};
-use super::facets::{Facet, facets};
+use super::facets::{Facet, FacetParams, facets_with};
 use super::frame::{BoxFacts, OrientedBox, box_along, principal_box};
 use super::io::read_mesh_file;
 use super::mass::{MassProperties, MassSource, MassSpec, mesh_mass_properties};
 use super::mesh::Mesh;
 use super::pairs::{FacePair, FacePairParams, face_pairs};
 use super::primitive::Primitive;
+use super::resting::{RestingPose, resting_poses};
 use super::sampling::surface_samples;
 
 /// Largest extent (m) above which a mesh's scale is suspect.
@@ -251,6 +252,37 @@ impl ObjectModel {
         ))
     }
 
+    /// The rigid motion from the source's own coordinates (a mesh file's, after `scale`; a
+    /// primitive's canonical frame, centred, axis along z) to the model frame: every
+    /// [`ObjectModel::transformed`], [`ObjectModel::posed`] and resting pose applied since.
+    pub fn placement(&self) -> Isometry3<f64> {
+        self.moved
+    }
+
+    /// The stable resting poses of the object on a horizontal support, most probable first
+    /// (see [`super::resting`]); each pose's transform moves this model (its current frame).
+    pub fn resting_poses(&self) -> Result<Vec<RestingPose>, GeometryError> {
+        resting_poses(&self.mesh, &self.mass.centre_of_mass)
+    }
+
+    /// The stable resting poses as motions from the source's own coordinates (see
+    /// [`ObjectModel::placement`]) rather than from the model's current frame, with each face's
+    /// normal in the source's frame: each can replace the problem's `pose`.
+    pub fn resting_poses_from_source(&self) -> Result<Vec<RestingPose>, GeometryError> {
+        let from = self.moved;
+        let back = from.rotation.inverse();
+        Ok(self
+            .resting_poses()?
+            .into_iter()
+            .map(|mut p| {
+                p.transform *= from;
+                let n = back * Vector3::from(p.normal);
+                p.normal = [n.x, n.y, n.z];
+                p
+            })
+            .collect())
+    }
+
     /// The primitive's axis (its canonical z) where the model now stands.
     pub fn primitive_axis(&self) -> Vector3<f64> {
         self.moved.rotation * Vector3::z()
@@ -295,8 +327,21 @@ impl ObjectModel {
     /// Planar facets of the model's mesh (see [`super::facets::facets`]); `angle_tolerance` in radians.
     /// Primitives use their tessellation: a box gives 6, a cylinder 2 caps and
     /// [`super::primitive::SEGMENTS`] side strips.
+    /// A scanned mesh's noisy sides are merged into the faces a person sees
+    /// ([`FacetParams::for_mesh`]); a primitive's tessellation is exact.
     pub fn facets(&self, angle_tolerance: f64) -> Vec<Facet> {
-        facets(&self.mesh, angle_tolerance)
+        facets_with(&self.mesh, &self.facet_params(angle_tolerance, 0.0))
+    }
+
+    /// How this model's facets grow: the exact rule for a primitive, [`FacetParams::for_mesh`]
+    /// for a mesh.
+    pub fn facet_params(&self, angle_tolerance: f64, min_area: f64) -> FacetParams {
+        match self.source {
+            ModelSource::Primitive { .. } => FacetParams::exact(angle_tolerance, min_area),
+            ModelSource::Mesh { .. } => {
+                FacetParams::for_mesh(&self.mesh, angle_tolerance, min_area)
+            }
+        }
     }
 
     /// Facets (`facet_tolerance` rad) and the face pairs among them; the pairs index the facets.

@@ -21,7 +21,7 @@ use std::sync::Arc;
 use super::cache::PairsKey;
 use super::convert::orthonormal_basis;
 use super::error::GeometryError;
-use super::facets::{Facet, facets_min_area};
+use super::facets::{Facet, facets_with};
 use super::gripper::GripPose;
 use super::model::ObjectModel;
 use super::primitive::Primitive;
@@ -78,7 +78,7 @@ fn search_gripper_pairs(
     params: &FacePairParams,
 ) -> Result<(Vec<Facet>, FacePairSearch), GeometryError> {
     let min_area = min_pad_facet_area(pad, model.mesh().area()).max(params.min_facet_area);
-    let mut facets = facets_min_area(model.mesh(), angle_tolerance, min_area);
+    let mut facets = facets_with(model.mesh(), &model.facet_params(angle_tolerance, min_area));
     if let Some(p) = model.primitive() {
         let axis = model.primitive_axis();
         facets.retain(|f| is_true_face(&p, &axis, f));
@@ -267,7 +267,7 @@ pub fn face_pairs(
 /// Cost: every two usable facets are compared (normals, then centroids, then projected bounds);
 /// only pairs that pass all three cheap tests and the angle and width tests reach the polygon
 /// overlap. Callers with finely tessellated curved meshes should pass only facets large enough
-/// to carry a pad (see [`super::facets::facets_min_area`]) and leave curved surfaces to
+/// to carry a pad (see [`super::facets::facets_with`]) and leave curved surfaces to
 /// [`super::antipodal_pairs`].
 pub fn face_pair_search(
     facets: &[Facet],
