@@ -12,6 +12,7 @@ pub mod choose;
 pub mod evaluate;
 pub mod fmt;
 pub mod plan;
+pub mod poses;
 pub mod quality;
 pub mod repl;
 pub mod taxonomy;
@@ -56,6 +57,8 @@ pub enum Command {
     Plan(plan::PlanArgs),
     /// Choose the grasp type only (no grip geometry)
     Choose(choose::ChooseArgs),
+    /// List the stable resting poses of a problem's object, each as a `pose rpy(...)` line
+    Poses(poses::PosesArgs),
     /// Grasp quality of given contacts: JSON in, JSON out
     Quality(quality::QualityArgs),
     /// Check rule, taxonomy, fact, case and problem files
@@ -92,6 +95,7 @@ pub fn run(command: Command) -> Outcome {
     match command {
         Command::Plan(a) => plan::run(a),
         Command::Choose(a) => choose::run(a),
+        Command::Poses(a) => poses::run(a),
         Command::Quality(a) => quality::run(a),
         Command::Check(a) => check::run(a),
         Command::Fmt(a) => fmt::run(a),

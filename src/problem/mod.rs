@@ -20,6 +20,7 @@
 mod case;
 mod file;
 mod object;
+mod resting;
 
 use std::any::Any;
 use std::path::{Path, PathBuf};
@@ -38,6 +39,8 @@ use crate::units::{Dim, Quantity};
 
 pub use case::{CaseEnv, CaseFile, CaseFileReport, CaseOutcome, Check, run_case, run_case_file};
 pub use file::{LoadFailure, Loaded, load_file, problem_diagnostic};
+pub use object::AS_GIVEN;
+pub use resting::{StablePose, stable_poses};
 
 /// Friction assumed when the table has no entry for the pair (rules/schema.facts).
 pub const DEFAULT_FRICTION: f64 = 0.5;

@@ -148,12 +148,21 @@ fn angle_arg(ctx: &Ctx<'_>, e: &Expr, what: &str) -> Result<f64, ProblemError> {
 /// The farthest a pose may move an object (m).
 const MAX_POSITION: f64 = 1e3;
 
+/// The word that keeps a mesh in its file's orientation: `pose as_given`.
+pub const AS_GIVEN: &str = "as_given";
+
 /// `rpy(roll: .., pitch: .., yaw: .., at: [x, y, z])`: the object's model turned about the
 /// fixed world axes x (roll), then y (pitch), then z (yaw), as URDF's `rpy` and ROS's
-/// `quaternion_from_euler` do, then moved by `at`. Every argument is optional.
-fn pose(ctx: &Ctx<'_>, e: &Expr) -> Result<Pose, ProblemError> {
-    let usage =
-        "`pose` takes rpy(roll: A, pitch: A, yaw: A, at: [x, y, z]), e.g. `pose rpy(roll: 90 deg)`";
+/// `quaternion_from_euler` do, then moved by `at`. Every argument is optional. `as_given`: the
+/// model as the file has it (no resting pose).
+fn pose(ctx: &Ctx<'_>, e: &Expr) -> Result<Placed, ProblemError> {
+    let usage = "`pose` takes rpy(roll: A, pitch: A, yaw: A, at: [x, y, z]), e.g. `pose rpy(roll: 90 deg)`, or `as_given` (the mesh file's orientation)";
+    if let ExprKind::Path(path) = &e.kind
+        && let [only] = path.segments.as_slice()
+        && only.name == AS_GIVEN
+    {
+        return Ok(Placed::AsGiven);
+    }
     let ExprKind::Call { func, args } = &e.kind else {
         return Err(ctx.invalid(e.span, usage));
     };
@@ -195,7 +204,7 @@ fn pose(ctx: &Ctx<'_>, e: &Expr) -> Result<Pose, ProblemError> {
             }
         }
     }
-    Ok(Pose { angles, at })
+    Ok(Placed::Rpy(Pose { angles, at }))
 }
 
 /// An object's pose as written: roll, pitch, yaw (rad) and where it is moved (m).
@@ -203,6 +212,30 @@ fn pose(ctx: &Ctx<'_>, e: &Expr) -> Result<Pose, ProblemError> {
 struct Pose {
     angles: [f64; 3],
     at: [f64; 3],
+}
+
+/// What the block's `pose` says.
+#[derive(Clone, Copy)]
+enum Placed {
+    Rpy(Pose),
+    AsGiven,
+}
+
+/// What the plan says of the resting pose the loader chose.
+fn resting_note(rest: &crate::geometry::RestingPose, of: usize) -> String {
+    let [x, y, z] = rest.normal;
+    let ([r, p, w], at) = rest.rpy_at();
+    format!(
+        "resting pose: the mesh set down on its face with outward normal ({x:.3}, {y:.3}, {z:.3}) in the file's frame, probability {:.3}, the most probable of {of} stable poses (turned roll {:.2} deg, pitch {:.2} deg, yaw {:.2} deg, moved [{:.2}, {:.2}, {:.2}] mm); `pose {AS_GIVEN}` keeps the file's orientation, `prehensile poses FILE` lists the others",
+        rest.probability,
+        // + 0.0 turns -0 into 0.
+        r.to_degrees() + 0.0,
+        p.to_degrees() + 0.0,
+        w.to_degrees() + 0.0,
+        at[0] * 1e3 + 0.0,
+        at[1] * 1e3 + 0.0,
+        at[2] * 1e3 + 0.0,
+    )
 }
 
 /// The object's entity, its model (for a primitive or a mesh) and the loader's notes.
@@ -230,7 +263,7 @@ pub(super) fn load(
     let mut scale: Option<f64> = None;
     let mut mass: Option<(Quantity, Span)> = None;
     let mut density: Option<(Quantity, Span)> = None;
-    let mut placed: Option<(Pose, Span)> = None;
+    let mut placed: Option<(Placed, Span)> = None;
     for p in body {
         match p.key.name.as_str() {
             "shape" => {
@@ -357,10 +390,31 @@ pub(super) fn load(
         location: ctx.lines.locate(span.start),
         source: Box::new(source),
     })?;
-    if let Some((pose, _)) = placed {
-        // Rigid motion: the shape facts (class, extents, mass) stay; where the part stands changes.
-        let [roll, pitch, yaw] = pose.angles;
-        model = model.posed(roll, pitch, yaw, pose.at);
+    match placed {
+        Some((Placed::Rpy(pose), _)) => {
+            // Rigid motion: the shape facts (class, extents, mass) stay; where the part stands
+            // changes.
+            let [roll, pitch, yaw] = pose.angles;
+            model = model.posed(roll, pitch, yaw, pose.at);
+        }
+        Some((Placed::AsGiven, _)) => {}
+        // A primitive already rests on its base (axis vertical); a mesh file may hold the part
+        // any way up.
+        None if model.primitive().is_some() => {}
+        None => match model.resting_poses() {
+            Ok(poses) => match poses.first() {
+                Some(rest) => {
+                    notes.push(resting_note(rest, poses.len()));
+                    model = model.transformed(&rest.transform);
+                }
+                None => notes.push(
+                    "no stable resting pose found: the mesh keeps its file's orientation".into(),
+                ),
+            },
+            Err(err) => notes.push(format!(
+                "no resting pose ({err}): the mesh keeps its file's orientation"
+            )),
+        },
     }
     let facts = model.facts();
     for w in &facts.warnings {

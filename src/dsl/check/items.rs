@@ -551,6 +551,9 @@ fn entity(cx: &mut Infer<'_>, e: &EntityDecl, problem: &[&EntityDecl]) {
         } else {
             seen.insert(key, p.key.span);
         }
+        if e.kind == EntityKind::Object && p.key.name == "pose" && pose_word(cx, p) {
+            continue;
+        }
         let i = cx.expr(&p.value, &mut Scope::default());
         if p.key.name == "material" {
             if let ExprKind::Path(path) = &p.value.kind
@@ -562,6 +565,38 @@ fn entity(cx: &mut Infer<'_>, e: &EntityDecl, problem: &[&EntityDecl]) {
         }
         property_slot(cx, kind, p, &i);
     }
+}
+
+/// An object's `pose` is `rpy(...)` (checked as a call) or the word `as_given`; true when it is
+/// a word, which this has checked.
+fn pose_word(cx: &mut Infer<'_>, p: &Property) -> bool {
+    const AS_GIVEN: &str = "as_given";
+    let ExprKind::Path(path) = &p.value.kind else {
+        return false;
+    };
+    let word = path
+        .segments
+        .iter()
+        .map(|s| s.name.as_str())
+        .collect::<Vec<_>>()
+        .join(".");
+    if word != AS_GIVEN {
+        cx.diags.push(
+            Diagnostic::at(
+                Severity::Error,
+                code::TYPE,
+                cx.file,
+                p.value.span,
+                format!("`pose` takes rpy(roll:, pitch:, yaw:, at:) or `{AS_GIVEN}`, not `{word}`"),
+                "not a pose",
+            )
+            .with_opt_note(did_you_mean(&word, [AS_GIVEN]))
+            .with_note(format!(
+                "`pose {AS_GIVEN}` keeps a mesh in its file's orientation; without a pose it is set on its most probable resting face"
+            )),
+        );
+    }
+    true
 }
 
 fn property_slot(cx: &mut Infer<'_>, kind: &str, p: &Property, value: &Inferred) {
