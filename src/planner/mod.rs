@@ -330,10 +330,7 @@ fn object_summary(
                 centre_of_mass: p.world(&m.mass_properties().centre_of_mass),
                 extents: f.extents,
                 triangles: f.triangles,
-                pose: Pose {
-                    position: [p.offset.x, p.offset.y, p.offset.z],
-                    orientation: [0.0, 0.0, 0.0, 1.0],
-                },
+                pose: Pose::of_isometry(&(p.iso() * m.placement())),
             }
         }
         _ => ObjectSummary {

@@ -136,7 +136,11 @@ pub struct ObjectSummary {
     /// Oriented-box extents, longest first.
     pub extents: [f64; 3],
     pub triangles: usize,
-    /// Where the object's model frame sits in the world: resting on the support plane.
+    /// The object's pose in the world: the rigid motion that takes the source's own
+    /// coordinates (a mesh file's vertices after `scale`, in metres; a primitive's canonical
+    /// frame, centred on its origin with its axis along z) to the world, x_world = R x + t.
+    /// It includes the problem's `pose` or the resting pose the loader chose, and the lift onto
+    /// the support plane.
     pub pose: Pose,
 }
 
@@ -145,6 +149,20 @@ pub struct ObjectSummary {
 pub struct Pose {
     pub position: [f64; 3],
     pub orientation: [f64; 4],
+}
+
+impl Pose {
+    /// The pose of a rigid motion: its translation (m) and its rotation as x, y, z, w with
+    /// w >= 0 (q and -q are the same rotation; one sign keeps the output deterministic).
+    pub fn of_isometry(iso: &nalgebra::Isometry3<f64>) -> Pose {
+        let q = iso.rotation.quaternion();
+        let s = if q.w < 0.0 { -1.0 } else { 1.0 };
+        let t = iso.translation.vector;
+        Pose {
+            position: [t.x, t.y, t.z],
+            orientation: [s * q.i, s * q.j, s * q.k, s * q.w],
+        }
+    }
 }
 
 /// The hand as the planner modelled it.
