@@ -324,7 +324,16 @@ fn vendored_pybullet_meshes_plan_without_panics() {
         assert_eq!(p.status == Status::Ok, expect_ok, "{f}: {:?}", p.reason);
         let g = grip(&p);
         assert!(g.width <= 0.085 + 1e-9 && g.force <= g.force_limit, "{f}");
+        // Resting on the table, every grip keeps its fingertips 2 mm above it.
+        let h = g.above_support.expect("a table");
+        assert!(h >= 0.002 - 1e-6, "{f}: {} mm", h * 1e3);
     }
+    // The lego brick (23 mm high, lower than the 38 mm pad) is pinched from above by the
+    // fingertips, which stop at the clearance.
+    let lego = plan_of("tests/data/planner/lego.grasp");
+    let l = grip(&lego);
+    assert!(l.approach[2] < -0.99, "{:?}", l.approach);
+    assert_fingertips_above_the_table(l, 0.002);
     // The domino (25.4 x 6.35 x 50.8 mm) rests on its large face, 6.35 mm high: a fingertip
     // pinch from above across its 25.4 mm width, the fingertips 2 mm above the table, the patch
     // the 4.35 mm of the pad that meets its sides.
