@@ -626,3 +626,42 @@ fn a_prism_two_fingers_cannot_hold_gets_a_third_finger_on_its_third_face() {
             .is_none()
     );
 }
+
+#[test]
+fn a_rule_sets_the_support_clearance_and_the_fingertips_keep_it() {
+    // The shipped knowledge base and one more rule: 5 mm above the table instead of 2.
+    let mut sources = prehensile::kb::embedded_sources();
+    sources.push((
+        "rules/clearance.rules".to_string(),
+        "rule clear_table\n  \"test: keep the fingertips 5 mm above the table.\"\nwhen\n  object.mass > 0 g\nthen\n  set planner.support_clearance = 5 mm\nend\n"
+            .to_string(),
+    ));
+    let kb = KnowledgeBase::from_sources(sources, &registry()).expect("the rule checks");
+    let dir = std::env::temp_dir().join(format!("prehensile-clearance-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).expect("temp dir");
+    let f = dir.join("block.grasp");
+    std::fs::write(
+        &f,
+        "object block {\n  shape box(size: [60 mm, 40 mm, 25 mm])\n  mass 100 g\n  material plastic\n}\n\
+         task lift { force: low  dexterity: 20%  sensitivity: 20% }\n\
+         hand robotiq_2f85\nscene table { support: plane(z: 0 mm) }\n",
+    )
+    .expect("writes");
+    let p = plan_file(&f, &kb, &LoadOptions::default()).expect("plans");
+    let _ = std::fs::remove_dir_all(&dir);
+    assert_eq!(p.status, Status::Ok, "{:?}", p.reason);
+    let g = grip(&p);
+    assert_fingertips_above_the_table(g, 0.005);
+    // The patch is the 20 mm of the pad on the block's 25 mm sides.
+    for c in &g.contacts {
+        assert!((c.area - 0.022 * 0.020).abs() < 1e-9, "{}", c.area);
+    }
+    let src = p
+        .settings
+        .sources
+        .iter()
+        .find(|s| s.name == "planner.support_clearance")
+        .expect("listed");
+    assert_eq!(src.value, "5 mm");
+    assert_eq!(src.source, "rule clear_table");
+}
