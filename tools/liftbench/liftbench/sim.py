@@ -1,9 +1,9 @@
 """PyBullet (DIRECT mode): settling an object, and a free parallel-jaw gripper lifting it.
 
 Simulation parameters: time step 1/480 s, 300 solver iterations, gravity 9.81 m/s^2. On random
-000-119, no planner result changed with the step halved or the iterations doubled; 3 of the
-heuristic's 120 grips (marginal ones, which squeeze a blob out of the jaw) flip either way, and
-100 iterations flipped 2 more (see the README).
+000-119, no planner result changed with the step halved; 3 of the heuristic's 120 grips
+(marginal ones, which squeeze a blob out of the jaw) flip either way, and 100 iterations flipped
+2 more (see the README).
 Settling uses 1/480 s and 100 iterations always, so the problems do not change with the lift's
 parameters. Each trial starts from a reset world: a result does not depend on what ran before.
 
