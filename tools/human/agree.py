@@ -292,7 +292,8 @@ def mapped_problem(r, mapping):
                 for col, want in e.get("when", {}).items()
             ):
                 out.update(e.get("set", {}))
-        return dict(sorted(out.items()))
+        # A null removes the slot (the floppy parts' shape), as mapping.rs reads it.
+        return dict(sorted((k, v) for k, v in out.items() if v is not None))
 
     def num(x):
         return f"{x:g}"
