@@ -258,7 +258,8 @@ impl Structure {
             };
             // Several constants of one rule on one node are told apart by their order.
             let mut used: BTreeMap<(&str, usize), usize> = BTreeMap::new();
-            for e in &nb.evidence {
+            // A node's own evidence and what its mappings add (each piece once along a path).
+            for e in nb.evidence.iter().chain(&nb.mapped_evidence) {
                 let key = format!("{}.{}", e.node.taxonomy, e.node.node);
                 let candidates: Vec<usize> = self
                     .params
