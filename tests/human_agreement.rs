@@ -40,7 +40,7 @@ fn setup() -> Setup {
     let settings = Settings {
         taxonomy: floors["taxonomy"]
             .as_str()
-            .unwrap_or("cutkosky")
+            .expect("floors.json names the taxonomy the figures are in")
             .to_string(),
         min_observations: floors["min_observations"]
             .as_u64()
