@@ -136,11 +136,13 @@ fn choose_text_shows_percentages_and_json_keeps_fractions() {
     assert!(!out.contains("task.dexterity = 0.9"), "{out}");
     // The ranking's beliefs align: three decimals each.
     assert!(
-        out.contains("   1. #14  tripod            0.994  realised\n"),
+        out.contains("   1. #14  tripod            0.994        0.160  realised  feix.tripod\n"),
         "{out}"
     );
     assert!(
-        out.contains("   2. #8   thumb_2_finger    0.984  realised\n"),
+        out.contains(
+            "   2. #8   thumb_2_finger    0.984        0.153  realised  feix.prismatic_2_finger\n"
+        ),
         "{out}"
     );
 

@@ -63,6 +63,10 @@ pub struct PlanArgs {
     /// Load the knowledge base from this folder instead of the shipped one
     #[arg(long, value_name = "DIR")]
     pub kb: Option<PathBuf>,
+    /// Choose the grasp type among this taxonomy's grasps (`cutkosky`, `feix`); default: the
+    /// hand's `taxonomy` slot, else cutkosky. One file only
+    #[arg(long, value_name = "NAME", conflicts_with = "batch")]
+    pub taxonomy: Option<String>,
 }
 
 fn write_out(output: Option<&Path>, text: &str) -> Result<(), String> {
@@ -87,6 +91,9 @@ pub fn run(args: PlanArgs) -> Outcome {
     if let Err(o) = super::check_hand_option(&kb, args.hand.as_deref(), "plan") {
         return o;
     }
+    if let Err(o) = super::choose::check_taxonomy_option(&kb, args.taxonomy.as_deref(), "plan") {
+        return o;
+    }
     let opts = LoadOptions {
         hand: args.hand.clone(),
     };
@@ -108,7 +115,11 @@ pub fn run(args: PlanArgs) -> Outcome {
         }
     };
     emit_diagnostics(&loaded.warnings, &loaded.sources);
-    let inf = match loaded.problem.infer(&kb, &RunOptions::default()) {
+    let run_opts = RunOptions {
+        taxonomy: args.taxonomy.clone(),
+        ..RunOptions::default()
+    };
+    let inf = match loaded.problem.infer(&kb, &run_opts) {
         Ok(i) => i,
         Err(e) => return super::input_error("plan", e),
     };

@@ -55,7 +55,11 @@ pub enum Family {
 
 impl Family {
     /// The family of a chosen grasp: by its Cutkosky number, else by the names on its path.
+    /// A Feix grasp goes by its Cutkosky counterpart, or by [`feix_family`] when it has none.
     pub fn of(choice: &Choice) -> Family {
+        if let Some(f) = feix_family(choice) {
+            return f;
+        }
         match choice.number {
             Some(1..=5) => Family::PowerPrismatic,
             Some(10 | 11) => Family::PowerCircular,
@@ -152,14 +156,17 @@ pub fn strategy(choice: &Choice, hand: &HandModel) -> Strategy {
         note: None,
     };
     if family == Family::NonPrehensile {
-        return Strategy {
-            kind: Kind::NonPrehensile,
-            model: "no squeeze: the hand carries or pushes the part through one contact".into(),
-            virtual_fingers: vec!["hand".into()],
-            ..base
-        };
+        return feix_adjusted(
+            choice,
+            Strategy {
+                kind: Kind::NonPrehensile,
+                model: "no squeeze: the hand carries or pushes the part through one contact".into(),
+                virtual_fingers: vec!["hand".into()],
+                ..base
+            },
+        );
     }
-    match hand.kind.as_str() {
+    let s = match hand.kind.as_str() {
         "human" => human(base, hand),
         "three_finger" => three_finger(base, hand),
         "parallel_jaw" => jaw(base, hand),
@@ -170,7 +177,8 @@ pub fn strategy(choice: &Choice, hand: &HandModel) -> Strategy {
             ));
             s
         }
-    }
+    };
+    feix_adjusted(choice, s)
 }
 
 fn jaw(base: Strategy, hand: &HandModel) -> Strategy {
@@ -266,4 +274,87 @@ fn human(base: Strategy, hand: &HandModel) -> Strategy {
             ..base
         },
     }
+}
+
+// ---------------------------------------------------------------------------------------------
+// Feix grasps (taxonomy/feix.tax). A Feix grasp with a Cutkosky counterpart (#1-#16) is planned
+// as that grasp. The seventeen Cutkosky lacks are planned as the family whose contacts they
+// share: by opposition and the fingers of virtual finger 2 (Feix et al. 2016):
+//
+// | Feix                                                   | planned as                          |
+// |--------------------------------------------------------|-------------------------------------|
+// | #17 index finger extension, #30 palmar (palm)          | power prismatic (palm vs fingers)   |
+// | #24 tip pinch, #31 ring, #33 inferior pincer (1 vs 2)  | precision prismatic, thumb vs 1     |
+// | #18 extension type (1 vs 2-4)                          | precision prismatic, thumb vs 3     |
+// | #19 distal type, #22 parallel extension (1 vs 2-5)     | precision prismatic, thumb vs 4     |
+// | #20 writing tripod, #21 tripod variation, #25 lateral  | precision circular: three contacts  |
+// |   tripod, #26 sphere 4 finger, #27 quadpod, #28 sphere |   round the part                    |
+// |   3 finger                                             |                                     |
+// | #23 adduction grip, #29 stick, #32 ventral (side)      | lateral: two contacts, side of a    |
+// |                                                        |   finger                            |
+
+/// The family of a Feix grasp, or `None` for a grasp of another taxonomy.
+pub fn feix_family(choice: &Choice) -> Option<Family> {
+    if &*choice.node.taxonomy != "feix" {
+        return None;
+    }
+    let by_cutkosky = |n: u32| match n {
+        1..=5 => Some(Family::PowerPrismatic),
+        6 => Some(Family::PrecisionPrismatic(4)),
+        7 => Some(Family::PrecisionPrismatic(3)),
+        8 => Some(Family::PrecisionPrismatic(2)),
+        9 => Some(Family::PrecisionPrismatic(1)),
+        10 | 11 => Some(Family::PowerCircular),
+        12..=14 => Some(Family::PrecisionCircular),
+        15 => Some(Family::NonPrehensile),
+        16 => Some(Family::Lateral),
+        _ => None,
+    };
+    if let Some(n) = choice
+        .mapped
+        .iter()
+        .find(|m| &*m.node.taxonomy == "cutkosky")
+        .and_then(|m| m.number)
+    {
+        return by_cutkosky(n);
+    }
+    match choice.number? {
+        17 | 30 => Some(Family::PowerPrismatic),
+        24 | 31 | 33 => Some(Family::PrecisionPrismatic(1)),
+        18 => Some(Family::PrecisionPrismatic(3)),
+        19 | 22 => Some(Family::PrecisionPrismatic(4)),
+        20 | 21 | 25..=28 => Some(Family::PrecisionCircular),
+        23 | 29 | 32 => Some(Family::Lateral),
+        _ => None,
+    }
+}
+
+/// Says which family a Feix grasp without a Cutkosky counterpart was planned as; #23 holds the
+/// part between two fingers, not against the thumb.
+fn feix_adjusted(choice: &Choice, mut s: Strategy) -> Strategy {
+    if &*choice.node.taxonomy != "feix" || !choice.mapped.is_empty() {
+        return s;
+    }
+    if choice.number == Some(23) && s.virtual_fingers.first().is_some_and(|v| v == "thumb") {
+        s.model = "the sides of the index and middle fingers (Feix: side opposition)".into();
+        s.virtual_fingers = vec!["side of the index".into(), "side of the middle".into()];
+    }
+    let family = match s.family {
+        Family::PowerPrismatic => "a power wrap",
+        Family::PowerCircular => "a power circular grasp",
+        Family::NonPrehensile => "a non-prehensile hold",
+        Family::Lateral => "a lateral pinch",
+        Family::PrecisionPrismatic(_) => "a pad pinch",
+        Family::PrecisionCircular => "a circular precision grasp",
+    };
+    let feix = format!(
+        "Feix #{} {}, which Cutkosky lacks, is planned as {family}",
+        choice.number.map(|n| n.to_string()).unwrap_or_default(),
+        choice.label
+    );
+    s.note = Some(match s.note.take() {
+        Some(n) => format!("{feix}; {n}"),
+        None => feix,
+    });
+    s
 }
