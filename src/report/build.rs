@@ -1322,16 +1322,26 @@ fn summary(plan: Option<&Plan>, inf: &Inference) -> Vec<KeyValue> {
             rows.push(kv(
                 "grasp type",
                 format!(
-                    "{} {}, belief {}, {}",
+                    "{} {}, belief {}, probability {}, {}",
                     c.node,
                     title(Some(&c.label), &c.node.node, c.number),
                     num(c.belief),
+                    crate::engine::render::probability_text(c.probability),
                     c.realisation
                 ),
             ));
             rows.push(kv(
                 "path",
                 c.path.iter().map(|p| &**p).collect::<Vec<_>>().join(" > "),
+            ));
+            // The same grasp in the other taxonomy (Cutkosky's for a Feix answer and back).
+            rows.push(kv(
+                "same as",
+                if c.mapped.is_empty() {
+                    "none in the other taxonomies".to_string()
+                } else {
+                    crate::engine::render::mapped_text(&c.mapped)
+                },
             ));
         }
         None => rows.push(kv(
