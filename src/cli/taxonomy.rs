@@ -1,6 +1,7 @@
 //! `prehensile taxonomy [NAME] [--format text|dot|json] [--highlight NODE] [--kb DIR]`: a
 //! taxonomy as an indented tree, Graphviz DOT or JSON. NAME is a taxonomy (`cutkosky`, the
-//! default) or a node to show the subtree under it (`cutkosky.precision`).
+//! default, or `feix`) or a node to show the subtree under it (`cutkosky.precision`). A node's
+//! mapping to the other taxonomy is one of its attributes (`cutkosky: cutkosky.tripod`).
 
 use std::path::PathBuf;
 
@@ -11,7 +12,7 @@ use crate::taxonomy::{Format, RenderOptions};
 
 #[derive(Args, Debug)]
 pub struct TaxonomyArgs {
-    /// A taxonomy name, or TAXONOMY.NODE for a subtree (default: cutkosky)
+    /// A taxonomy name (`cutkosky`, `feix`), or TAXONOMY.NODE for a subtree (default: cutkosky)
     pub name: Option<String>,
     /// Output format
     #[arg(long, value_enum, default_value_t = Format::Text)]
