@@ -482,6 +482,9 @@ fn non_prehensile(
     let person = hand.kind == "human";
     if force > force_limit {
         plan.status = Status::NoGrasp;
+        plan.reason = Some(format!(
+            "a {mode} needs {force:.1} N; the hand may apply {force_limit:.1} N"
+        ));
     } else if person {
         plan.status = Status::Ok;
     } else {
@@ -497,9 +500,6 @@ fn non_prehensile(
             "the rules chose a {mode} (Cutkosky #15, non-prehensile); {} is a {} hand and {why}: there is no grip to execute",
             hand.name,
             hand.kind.replace('_', " ")
-        ));
-        plan.reason = Some(format!(
-            "a {mode} needs {force:.1} N; the hand may apply {force_limit:.1} N"
         ));
     }
     let vf = |s: &str| s.to_string();

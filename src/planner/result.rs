@@ -30,9 +30,6 @@ pub enum Status {
     Ok,
     /// No grasp: no grasp type was realisable, or no candidate grip survived (see `rejected`).
     NoGrasp,
-}
-
-/// Everything the planner concluded about one problem.
     /// The rules chose a non-prehensile grasp (a hook, platform or push, Cutkosky #15) for a
     /// robot hand: the hold is described (`non_prehensile`), but there is no grip for the hand
     /// to execute (a handle's place is not modelled, a jaw has no flat hand to carry on).
@@ -48,6 +45,9 @@ impl Status {
             Status::NonPrehensile => "non_prehensile",
         }
     }
+}
+
+/// Everything the planner concluded about one problem.
 #[derive(Clone, Debug, Serialize)]
 pub struct Plan {
     pub schema: &'static str,
@@ -261,6 +261,12 @@ pub struct Grip {
     /// meet the part anywhere along their length, so this may lie behind the grip point g along
     /// the approach (three contacts: the triple's centre).
     pub position: [f64; 3],
+    /// g: the grip point, the centre of the contact patches midway between the pads, where the
+    /// squeeze acts and the mechanics is computed (world frame).
+    pub contact_centre: [f64; 3],
+    /// How far the hand's lowest point stays above the support at the grip (m; null without a
+    /// support).
+    pub above_support: Option<f64>,
     /// v_a: unit approach direction, from the palm towards the fingertips.
     pub approach: [f64; 3],
     /// v_o: unit closing direction, from finger a towards finger b.
@@ -282,12 +288,6 @@ pub struct Grip {
     /// Step 1.3: the pad keeps half its width from the overlap's edge.
     pub pad_inside_face: bool,
 }
-    /// g: the grip point, the centre of the contact patches midway between the pads, where the
-    /// squeeze acts and the mechanics is computed (world frame).
-    pub contact_centre: [f64; 3],
-    /// How far the hand's lowest point stays above the support at the grip (m; null without a
-    /// support).
-    pub above_support: Option<f64>,
 
 /// Every margin of a grip, with the inputs behind it.
 #[derive(Clone, Debug, Serialize)]

@@ -18,13 +18,13 @@ pub const DEFAULT_WEIGHT_ROBUST: f64 = 0.0;
 pub const DEFAULT_MAX_FORCE_FRACTION: f64 = 1.0;
 /// planner.standoff unless a rule sets it (m): the approach distance of MoveIt's examples.
 pub const DEFAULT_STANDOFF: f64 = 0.05;
-/// Extra opening per side while approaching (m), capped by the hand's opening.
-pub const APPROACH_CLEARANCE: f64 = 0.01;
-/// Approach directions per pair (45 degrees apart), the first as close to straight down as the
 /// planner.support_clearance unless a rule sets it (m): how far above the support the hand's
 /// lowest point (the fingertips, from above) stops, so that the fingers do not scrape the table
 /// (engineering judgement: a jaw's position error is a millimetre or so).
 pub const DEFAULT_SUPPORT_CLEARANCE: f64 = 0.002;
+/// Extra opening per side while approaching (m), capped by the hand's opening.
+pub const APPROACH_CLEARANCE: f64 = 0.01;
+/// Approach directions per pair (45 degrees apart), the first as close to straight down as the
 /// closing direction allows.
 pub const APPROACH_DIRECTIONS: usize = 8;
 /// Surface samples for antipodal pairs.
@@ -101,11 +101,11 @@ pub struct PlannerParams {
     pub min_epsilon: Option<f64>,
     pub max_force_fraction: f64,
     pub standoff: f64,
+    /// How far above the support the hand stays at the grip (m).
+    pub support_clearance: f64,
     pub sources: Vec<SettingSource>,
 }
 
-    /// How far above the support the hand stays at the grip (m).
-    pub support_clearance: f64,
 fn fact<'a>(inf: &'a Inference, problem: &'a Problem, kind: &str, slot: &str) -> Option<&'a Value> {
     inf.fact(&format!("{kind}.{slot}"))
         .and_then(|f| f.value.as_ref())
@@ -315,12 +315,6 @@ pub fn planner_params(inf: &Inference, notes: &mut Vec<String>) -> PlannerParams
     )
     .unwrap_or(DEFAULT_MAX_FORCE_FRACTION);
     let standoff = read("standoff", Some(DEFAULT_STANDOFF), 0.0, true).unwrap_or(DEFAULT_STANDOFF);
-    PlannerParams {
-        safety_factor,
-        weights,
-        min_epsilon,
-        max_force_fraction,
-        standoff,
     let support_clearance = read(
         "support_clearance",
         Some(DEFAULT_SUPPORT_CLEARANCE),
@@ -328,7 +322,13 @@ pub fn planner_params(inf: &Inference, notes: &mut Vec<String>) -> PlannerParams
         true,
     )
     .unwrap_or(DEFAULT_SUPPORT_CLEARANCE);
+    PlannerParams {
+        safety_factor,
+        weights,
+        min_epsilon,
+        max_force_fraction,
+        standoff,
+        support_clearance,
         sources,
     }
 }
-        support_clearance,

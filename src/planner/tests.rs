@@ -142,12 +142,14 @@ fn choice(number: Option<u32>, path: &[&str], realisation: Realisation) -> Choic
         label: Name::from(""),
         number,
         belief: 0.5,
+        probability: 1.0,
         path: path
             .iter()
             .map(|p| Name::from(*p))
             .collect::<Vec<_>>()
             .into(),
         realisation,
+        mapped: Vec::new(),
     }
 }
 
@@ -286,10 +288,10 @@ fn antipodal(w: f64, tilt: f64) -> PairCandidate {
         width: w,
         psi: 2.0 * tilt,
         point: Point3::origin(),
+        pad_centre: Point3::origin(),
         margin_met: true,
         contacts: [
             Point3::new(-w / 2.0, 0.0, 0.0),
-        pad_centre: Point3::origin(),
             Point3::new(w / 2.0, 0.0, 0.0),
         ],
         normals: [Vector3::new(c, s, 0.0), Vector3::new(-c, s, 0.0)],

@@ -359,6 +359,10 @@ pub fn search(inp: &Inputs<'_>, tally: &mut Tally) -> Result<Outcome, PlanError>
             candidate: f.id,
             source: Source::Triple,
             position: world(&t.centre),
+            contact_centre: world(&t.centre),
+            // Three fingertips are checked against the support by their contacts' height, not
+            // by a hand model.
+            above_support: None,
             approach: v3(&f.approach),
             closing: v3(&f.closing),
             orientation: orientation(&pose)?,
@@ -388,10 +392,6 @@ pub fn search(inp: &Inputs<'_>, tally: &mut Tally) -> Result<Outcome, PlanError>
                     safety_achieved: (tg.per_jaw > 0.0)
                         .then(|| inp.ctx.safety * f.force / tg.per_jaw),
                 });
-            contact_centre: world(&t.centre),
-            // Three fingertips are checked against the support by their contacts' height, not
-            // by a hand model.
-            above_support: None,
         let margins = Margins {
             translational,
             rotational: None,

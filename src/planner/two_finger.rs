@@ -732,6 +732,10 @@ fn ranked_grip(
             area: e.patch_area,
         })
         .collect();
+    let above_support = match inp.placement.support_in_model() {
+        Some(z0) => Some(collision::lowest_point(&jaw_of(inp), &pose)?.0 - z0),
+        None => None,
+    };
     let grip = Grip {
         candidate: f.id,
         source: pair.source,
@@ -746,10 +750,6 @@ fn ranked_grip(
         force: e.force,
         force_limit: inp.force_limit,
         contacts,
-    let above_support = match inp.placement.support_in_model() {
-        Some(z0) => Some(collision::lowest_point(&jaw_of(inp), &pose)?.0 - z0),
-        None => None,
-    };
         com_distance: e.com_distance,
         pad_inside_face: pair.margin_met,
     };
@@ -799,6 +799,10 @@ fn ranked_grip(
     })
 }
 
+fn jaw_of(inp: &Inputs<'_>) -> crate::geometry::ParallelJaw {
+    collision::jaw(inp.hand, inp.strategy)
+}
+
 /// Candidate source names for text.
 pub fn source_name(s: Source) -> &'static str {
     match s {
@@ -807,7 +811,3 @@ pub fn source_name(s: Source) -> &'static str {
         Source::Triple => "contact triple",
     }
 }
-fn jaw_of(inp: &Inputs<'_>) -> crate::geometry::ParallelJaw {
-    collision::jaw(inp.hand, inp.strategy)
-}
-
