@@ -1162,6 +1162,13 @@ fn answer(plan: Option<&Plan>, inf: &Inference, runner: Option<&RunnerUp>) -> St
             (_, Status::Ok, Some(n)) => {
                 s.push_str(&format!(" {}.", capitalise(&n.summary)));
             }
+            (_, Status::NonPrehensile, Some(n)) => {
+                s.push_str(&format!(
+                    " it can only be held without a grip ({}): {}.",
+                    n.summary,
+                    p.reason.as_deref().unwrap_or("the hand cannot execute it")
+                ));
+            }
             _ => {
                 s.push_str(&format!(
                     " no grip was found: {}.",
@@ -1305,13 +1312,6 @@ fn summary(plan: Option<&Plan>, inf: &Inference) -> Vec<KeyValue> {
     } else {
         if let Some(o) = &inf.object {
             rows.push(kv("object", o.clone()));
-            (_, Status::NonPrehensile, Some(n)) => {
-                s.push_str(&format!(
-                    " it can only be held without a grip ({}): {}.",
-                    n.summary,
-                    p.reason.as_deref().unwrap_or("the hand cannot execute it")
-                ));
-            }
         }
         if let Some(h) = &inf.hand {
             rows.push(kv("hand", h.clone()));
@@ -1360,6 +1360,12 @@ fn summary(plan: Option<&Plan>, inf: &Inference) -> Vec<KeyValue> {
                 Status::NoGrasp => format!(
                     "no grasp: {}",
                     p.reason.as_deref().unwrap_or("no grip was found")
+                ),
+                Status::NonPrehensile => format!(
+                    "non-prehensile, no grip: {}",
+                    p.reason
+                        .as_deref()
+                        .unwrap_or("the hand cannot execute the hold")
                 ),
             },
         ));
@@ -1417,9 +1423,3 @@ pub fn build(plan: Option<&Plan>, inf: &Inference) -> Report {
         notes,
     }
 }
-                Status::NonPrehensile => format!(
-                    "non-prehensile, no grip: {}",
-                    p.reason
-                        .as_deref()
-                        .unwrap_or("the hand cannot execute the hold")
-                ),
