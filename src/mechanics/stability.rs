@@ -135,12 +135,19 @@ pub fn fearing_checks(
                 && m.norm() <= EQUILIBRIUM_TOL * scale * reach.max(f64::MIN_POSITIVE),
         }
     });
+    // The worst contact: the first whose utilisation is within 1e-9 of the largest, so that
+    // symmetric grips name the same contact whatever the last bits of the solve.
+    let worst = commanded
+        .forces
+        .iter()
+        .map(|f| f.utilisation)
+        .fold(f64::NEG_INFINITY, f64::max);
     let friction_cones = if solved {
         commanded
             .forces
             .iter()
             .zip(&problem.contacts)
-            .max_by(|(a, _), (b, _)| a.utilisation.total_cmp(&b.utilisation))
+            .find(|(f, _)| f.utilisation >= worst - 1e-9 * worst.abs().max(1.0))
             .map(|(f, c)| {
                 let angle = if f.normal > 0.0 {
                     f.tangential.atan2(f.normal)
