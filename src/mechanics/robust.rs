@@ -181,7 +181,11 @@ pub fn wilson(k: usize, n: usize) -> [f64; 2] {
     let z2 = Z * Z;
     let centre = (p + z2 / (2.0 * n)) / (1.0 + z2 / n);
     let half = Z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / (1.0 + z2 / n);
-    [(centre - half).max(0.0), (centre + half).min(1.0)]
+    // At k = 0 or k = n the interval's end is exactly 0 or 1 in exact arithmetic; rounding
+    // would print 0.9999999999999999 for a grip that held every trial.
+    let lo = if k == 0.0 { 0.0 } else { (centre - half).max(0.0) };
+    let hi = if k == n { 1.0 } else { (centre + half).min(1.0) };
+    [lo, hi]
 }
 
 fn finish(robust: &RobustParams, closed: usize, eps_sum: f64) -> RobustReport {
