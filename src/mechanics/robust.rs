@@ -183,8 +183,16 @@ pub fn wilson(k: usize, n: usize) -> [f64; 2] {
     let half = Z * (p * (1.0 - p) / n + z2 / (4.0 * n * n)).sqrt() / (1.0 + z2 / n);
     // At k = 0 or k = n the interval's end is exactly 0 or 1 in exact arithmetic; rounding
     // would print 0.9999999999999999 for a grip that held every trial.
-    let lo = if k == 0.0 { 0.0 } else { (centre - half).max(0.0) };
-    let hi = if k == n { 1.0 } else { (centre + half).min(1.0) };
+    let lo = if k == 0.0 {
+        0.0
+    } else {
+        (centre - half).max(0.0)
+    };
+    let hi = if k == n {
+        1.0
+    } else {
+        (centre + half).min(1.0)
+    };
     [lo, hi]
 }
 
