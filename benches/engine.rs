@@ -3,7 +3,7 @@
 //! - `choose/hammer`: a whole `choose` with the shipped knowledge base on a primitive (problem
 //!   loading with its geometry, then inference), and inference alone on the loaded problem.
 //! - `workload/N objects x R rules`: the forward-chaining workload of
-//!   /work/shared/bench/gen_grasp_bench.py, generated here with the same formulas: N objects, 10
+//!   ../shared/bench/gen_grasp_bench.py (beside the repository), generated here with the same formulas: N objects, 10
 //!   tasks, R selection rules, a veto of power grasps on fragile objects and the choice of the
 //!   best candidate. Each object is one problem (this engine works on one problem at a time):
 //!   the rules suggest the candidate grasp with cf = score / 100, the veto is a `rule_out`, and
@@ -194,7 +194,7 @@ fn bench_workload(c: &mut Criterion) {
 /// The same workload in CLIPS, timed by CLIPS itself (assert + run), against this engine on the
 /// same N and R in this process.
 fn compare_with_clips() {
-    let script = Path::new("/work/shared/bench/gen_grasp_bench.py");
+    let script = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/bench/gen_grasp_bench.py");
     // Look for the executable: running `clips` without a file starts its interactive prompt.
     let clips_ok = std::env::var_os("PATH")
         .is_some_and(|paths| std::env::split_paths(&paths).any(|d| d.join("clips").is_file()));
@@ -212,7 +212,7 @@ fn compare_with_clips() {
         let _ = std::fs::create_dir_all(&dir);
         let clp = dir.join("bench.clp");
         let gen_out = std::process::Command::new("python3")
-            .arg(script)
+            .arg(&script)
             .arg(n.to_string())
             .arg(r.to_string())
             .output();

@@ -591,7 +591,7 @@ fn the_same_bytes_every_run() {
 
 #[test]
 fn a_16k_triangle_mesh_gives_a_small_report() {
-    let dir = Path::new("/work/shared/data/meshes/reference");
+    let dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("../shared/data/meshes/reference");
     let mesh = dir.join("ycb_PowerDrill.obj");
     if !mesh.is_file() {
         eprintln!(

@@ -2,13 +2,9 @@
 
 use std::path::PathBuf;
 
-/// The YCB cracker box (16k triangles), beside the repository or at the machine's shared folder.
+/// The YCB cracker box (16k triangles), in `../shared` beside the repository.
 pub fn cracker_box() -> Option<PathBuf> {
     let here = PathBuf::from(env!("CARGO_MANIFEST_DIR"));
-    [
-        here.join("../shared/data/meshes/reference/ycb_CrackerBox.obj"),
-        PathBuf::from("/work/shared/data/meshes/reference/ycb_CrackerBox.obj"),
-    ]
-    .into_iter()
-    .find(|p| p.exists())
+    let p = here.join("../shared/data/meshes/reference/ycb_CrackerBox.obj");
+    p.exists().then_some(p)
 }

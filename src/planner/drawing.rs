@@ -988,7 +988,9 @@ mod tests {
 
     #[test]
     fn the_ycb_cracker_box_matches_the_union_of_its_triangles() {
-        let p = std::path::Path::new("/work/shared/data/meshes/reference/ycb_CrackerBox.obj");
+        let p = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../shared/data/meshes/reference/ycb_CrackerBox.obj");
+        let p = p.as_path();
         if !p.exists() {
             eprintln!("skipped: {} is absent", p.display());
             return;
