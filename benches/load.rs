@@ -22,7 +22,10 @@ use meshes::{can_obj, problem_text};
 
 /// The shared carry problem around a mesh file.
 fn mesh_problem(mesh: &Path) -> String {
-    problem_text(&format!("  mesh \"{}\"\n  scale 1 m", mesh.display()))
+    problem_text(&format!(
+        "  mesh \"{}\"\n  scale 1 m\n  pose as_given",
+        mesh.display()
+    ))
 }
 
 /// (name, mesh, problem naming it) for the generated can and, when present, the cracker box.

@@ -34,10 +34,13 @@ fn cases(dir: &Path) -> Vec<(&'static str, PathBuf)> {
     let mut out = Vec::new();
     let can = dir.join("can.obj");
     std::fs::write(&can, can_obj(0.033, 0.1, 256, 31)).expect("writes the can");
+    // `pose as_given`: both meshes stand as written (the can upright, the box on its end), so the
+    // figures measure a real grip and stay comparable with earlier runs; resting on its most
+    // probable face the box lies flat and this jaw has no grip for it.
     let can_problem = dir.join("can.grasp");
     std::fs::write(
         &can_problem,
-        problem_text("  mesh \"can.obj\"\n  scale 1 m"),
+        problem_text("  mesh \"can.obj\"\n  scale 1 m\n  pose as_given"),
     )
     .expect("writes");
     out.push(("generated can 16k", can_problem));
@@ -46,7 +49,10 @@ fn cases(dir: &Path) -> Vec<(&'static str, PathBuf)> {
             let f = dir.join("cracker.grasp");
             std::fs::write(
                 &f,
-                problem_text(&format!("  mesh \"{}\"\n  scale 1 m", p.display())),
+                problem_text(&format!(
+                    "  mesh \"{}\"\n  scale 1 m\n  pose as_given",
+                    p.display()
+                )),
             )
             .expect("writes");
             out.push(("ycb cracker box 16k", f));
