@@ -704,8 +704,9 @@ pub struct PadContact {
     pub extent_across: f64,
 }
 
-/// Clips a ring to the rectangle |u| <= hw, |v| <= hl.
-fn clip_to_rect(ring: &[(f64, f64)], hw: f64, hl: f64) -> Vec<(f64, f64)> {
+/// Clips a ring (open or closed) to the rectangle |u| <= hw, |v| <= hl (Sutherland-Hodgman):
+/// a pad's window on a face's outline, here and in the planner's patch at a depth.
+pub fn clip_to_rect(ring: &[(f64, f64)], hw: f64, hl: f64) -> Vec<(f64, f64)> {
     // Each edge of the window as (axis, sign, bound): keep points with sign * coord <= bound.
     let edges = [(0, 1.0, hw), (0, -1.0, hw), (1, 1.0, hl), (1, -1.0, hl)];
     let mut pts: Vec<(f64, f64)> = ring.to_vec();

@@ -14,6 +14,7 @@
 
 use nalgebra::{Point3, Vector3};
 
+use crate::geometry::pairs::clip_to_rect;
 use crate::geometry::{
     AntipodalParams, FacePair, FacePairParams, Facet, ObjectModel, PairCensus, Primitive,
     ShapeClass, antipodal_pairs, approach_directions, gripper_face_pairs, min_pad_facet_area,
@@ -318,37 +319,6 @@ pub fn face_patch(
         extent_across: hi[0] - lo[0],
         centroid: origin + across * (mu / area) + along * (mv / area),
     })
-}
-
-/// Clips a ring (open or closed) to the rectangle |u| <= hw, |v| <= hl.
-fn clip_to_rect(ring: &[(f64, f64)], hw: f64, hl: f64) -> Vec<(f64, f64)> {
-    let mut pts: Vec<(f64, f64)> = ring.to_vec();
-    if pts.len() > 1 && pts.first() == pts.last() {
-        pts.pop();
-    }
-    // Each edge of the window as (axis, sign, bound): keep points with sign * coord <= bound.
-    for (axis, sign, bound) in [(0, 1.0, hw), (0, -1.0, hw), (1, 1.0, hl), (1, -1.0, hl)] {
-        if pts.is_empty() {
-            break;
-        }
-        let coord = |p: &(f64, f64)| sign * if axis == 0 { p.0 } else { p.1 };
-        let mut out = Vec::with_capacity(pts.len() + 4);
-        for i in 0..pts.len() {
-            let cur = pts[i];
-            let prev = pts[(i + pts.len() - 1) % pts.len()];
-            let (cin, pin) = (coord(&cur) <= bound, coord(&prev) <= bound);
-            if cin != pin {
-                let (dc, dp) = (coord(&cur) - bound, coord(&prev) - bound);
-                let t = dp / (dp - dc);
-                out.push((prev.0 + t * (cur.0 - prev.0), prev.1 + t * (cur.1 - prev.1)));
-            }
-            if cin {
-                out.push(cur);
-            }
-        }
-        pts = out;
-    }
-    pts
 }
 
 /// Signed area of a ring and its first moments (area times the centroid's u and v).
