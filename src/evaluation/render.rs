@@ -168,18 +168,7 @@ pub fn text(e: &Evaluation, rows: RowsShown) -> String {
         "\nrules (counted rows each fired on; share of those rows' observations inside each suggested node):"
     );
     for r in &e.rules {
-        let sug: Vec<String> = r
-            .suggestions
-            .iter()
-            .map(|x| {
-                format!(
-                    "{} cf {}: {}",
-                    x.node,
-                    x.cf.map_or_else(|| "(computed)".into(), |v| v.to_string()),
-                    pct(x.share)
-                )
-            })
-            .collect();
+        let sug = suggestion_texts(r);
         let _ = writeln!(
             s,
             "  {} ({}): {}, first observed {}{}{}",
@@ -206,22 +195,26 @@ fn md_escape(s: &str) -> String {
     s.replace('|', "\\|")
 }
 
+/// Each suggestion of a rule as "node cf X: share", the same in every format.
+fn suggestion_texts(r: &RuleStat) -> Vec<String> {
+    r.suggestions
+        .iter()
+        .map(|x| {
+            format!(
+                "{} cf {}: {}",
+                x.node,
+                x.cf.map_or_else(|| "(computed)".into(), |v| v.to_string()),
+                pct(x.share)
+            )
+        })
+        .collect()
+}
+
 fn rule_rows(rules: &[RuleStat]) -> Vec<[String; 5]> {
     rules
         .iter()
         .map(|r| {
-            let sug: Vec<String> = r
-                .suggestions
-                .iter()
-                .map(|x| {
-                    format!(
-                        "{} cf {}: {}",
-                        x.node,
-                        x.cf.map_or_else(|| "(computed)".into(), |v| v.to_string()),
-                        pct(x.share)
-                    )
-                })
-                .collect();
+            let sug = suggestion_texts(r);
             [
                 r.rule.clone(),
                 r.location.clone(),
