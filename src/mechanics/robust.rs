@@ -32,7 +32,7 @@ use serde::Serialize;
 use super::contact::contact_frame;
 use super::error::MechanicsError;
 use super::quality::{Norm, PlanarQualityParams, QualityParams, epsilon, is_force_closure};
-use super::wrench::{planar_wrenches, primitive_wrenches};
+use super::wrench::{WrenchSet, planar_wrenches, primitive_wrenches};
 use super::{Contact, PlanarContact};
 
 /// The seed every robust estimate starts from.
@@ -196,6 +196,17 @@ pub fn wilson(k: usize, n: usize) -> [f64; 2] {
     [lo, hi]
 }
 
+/// Whether one trial's wrenches are in force closure, with its epsilon when asked for (0 when
+/// not): a trial counts as closed when epsilon is positive, or by the faster closure test.
+fn trial_closure<const D: usize>(set: &WrenchSet<D>, with_epsilon: bool) -> Option<f64> {
+    if with_epsilon {
+        let e = epsilon(set, Norm::L1);
+        (e > 0.0).then_some(e)
+    } else {
+        is_force_closure(set).then_some(0.0)
+    }
+}
+
 fn finish(robust: &RobustParams, closed: usize, eps_sum: f64) -> RobustReport {
     let n = robust.samples;
     RobustReport {
@@ -252,14 +263,9 @@ pub fn robust_quality(
         let Ok(set) = primitive_wrenches(&trial, &p) else {
             continue;
         };
-        if robust.with_epsilon {
-            let e = epsilon(&set, Norm::L1);
-            if e > 0.0 {
-                closed += 1;
-                eps_sum += e;
-            }
-        } else if is_force_closure(&set) {
+        if let Some(e) = trial_closure(&set, robust.with_epsilon) {
             closed += 1;
+            eps_sum += e;
         }
     }
     Ok(finish(robust, closed, eps_sum))
@@ -295,14 +301,9 @@ pub fn robust_quality_planar(
         let Ok(set) = planar_wrenches(&trial, &p) else {
             continue;
         };
-        if robust.with_epsilon {
-            let e = epsilon(&set, Norm::L1);
-            if e > 0.0 {
-                closed += 1;
-                eps_sum += e;
-            }
-        } else if is_force_closure(&set) {
+        if let Some(e) = trial_closure(&set, robust.with_epsilon) {
             closed += 1;
+            eps_sum += e;
         }
     }
     Ok(finish(robust, closed, eps_sum))
