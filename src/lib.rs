@@ -4,29 +4,22 @@
 //! taxonomy with a rule base written in the grasp language, realises it as a concrete grip,
 //! proves the grip stable with mechanical solvers, and explains the choice.
 //!
-//! The modules form layers; each depends only on those listed before it (see ARCHITECTURE.md):
-//! `units`, `dsl` | `mechanics` | `geometry` | `taxonomy`, `engine`, `kb` | `problem`,
-//! `builtins` | `planner` | `report` | `repl`, `cli`.
+//! Each layer is a crate of the workspace (see ARCHITECTURE.md), re-exported here under its
+//! name, so `prehensile::planner::plan` is `prehensile_planner::plan`. This crate adds the
+//! command line (`cli`) and the interactive session (`repl`).
 
-pub mod units;
-
-pub mod dsl;
-
-pub mod geometry;
-pub mod mechanics;
-
-pub mod engine;
-pub mod kb;
-pub mod taxonomy;
-
-pub mod builtins;
-pub mod problem;
-
-pub mod evaluation;
-
-pub mod planner;
-
-pub mod report;
+pub use builtins;
+pub use dsl;
+pub use engine;
+pub use evaluation;
+pub use geometry;
+pub use kb;
+pub use mechanics;
+pub use planner;
+pub use problem;
+pub use report;
+pub use taxonomy;
+pub use units;
 
 pub mod cli;
 pub mod repl;

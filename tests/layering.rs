@@ -107,10 +107,10 @@ const LAYERS: &[(&str, &[&str], &[&str])] = &[
 const EXCEPTIONS: &[(&str, &str)] = &[
     // The plan (planner/result.rs) carries these solver types as they are, and report/build.rs
     // matches on them: "report knows no solver internals" does not hold yet.
-    ("report", "crate::geometry::SweepOutcome"),
-    ("report", "crate::mechanics::slip::PadPressure"),
-    ("report", "crate::mechanics::force_angle::FingerState"),
-    ("report", "crate::mechanics::force_angle::Rotation"),
+    ("report", "geometry::SweepOutcome"),
+    ("report", "mechanics::slip::PadPressure"),
+    ("report", "mechanics::force_angle::FingerState"),
+    ("report", "mechanics::force_angle::Rotation"),
 ];
 
 /// Crates any module may use: data and errors, and the dev-dependencies (test modules in src/).
@@ -391,6 +391,18 @@ const KEYWORDS: &[&str] = &[
 /// "help"]` for src/repl/help.rs, `["dsl"]` for src/dsl/mod.rs; empty for the crate root).
 /// `binary` is true for src/main.rs, where the library is `prehensile::`.
 fn check_text(module: &str, file_path: &[&str], binary: bool, src: &str) -> Vec<Violation> {
+    check_source(module, file_path, binary, false, src)
+}
+
+/// As [`check_text`]; `member` is true for a file of a layer's own crate (crates/X/src), where
+/// `crate::` and `super::` stay inside the layer and other layers are named as crates (`dsl::`).
+fn check_source(
+    module: &str,
+    file_path: &[&str],
+    binary: bool,
+    member: bool,
+    src: &str,
+) -> Vec<Violation> {
     let Some((uses, ext)) = layer(module) else {
         return vec![Violation {
             line: 1,
@@ -414,10 +426,10 @@ fn check_text(module: &str, file_path: &[&str], binary: bool, src: &str) -> Vec<
         if target == module || target == "self" || target == "*" || uses.contains(&&**target) {
             return;
         }
-        let full = format!("crate::{}", path.join("::"));
+        let full = path.join("::");
         let excepted = EXCEPTIONS.iter().any(|(m, p)| {
             *m == module && {
-                let want: Vec<&str> = p.split("::").skip(1).collect();
+                let want: Vec<&str> = p.split("::").collect();
                 path.len() >= want.len() && path.iter().zip(&want).all(|(a, b)| a == b)
             }
         });
@@ -481,7 +493,7 @@ fn check_text(module: &str, file_path: &[&str], binary: bool, src: &str) -> Vec<
         }
         if (text == "crate" || (binary && text == "prehensile")) && next_is_path {
             let (paths, end) = use_tree(&t, i + 2);
-            for (p, at) in &paths {
+            for (p, at) in paths.iter().filter(|_| !member) {
                 check_crate_path(p, *at, &mut out);
             }
             i = end.max(i + 1);
@@ -498,7 +510,7 @@ fn check_text(module: &str, file_path: &[&str], binary: bool, src: &str) -> Vec<
             }
             let here = file_path.len() + inline.len();
             let (paths, end) = use_tree(&t, k);
-            if climbs >= here {
+            if climbs >= here && !member {
                 for (p, at) in &paths {
                     check_crate_path(p, *at, &mut out);
                 }
@@ -513,6 +525,23 @@ fn check_text(module: &str, file_path: &[&str], binary: bool, src: &str) -> Vec<
         }
         let named_alone = matches!(prev, Some("use"))
             || (prev == Some("crate") && i >= 2 && t[i - 2].text == "extern");
+        // In a layer's crate Cargo already refuses a layer it does not depend on (a name like
+        // `builtins` there is a module of its own); what is left to check is that an excepted
+        // dependency is used only by the excepted paths.
+        let checked_layer = layer(text).is_some()
+            && (!member
+                || EXCEPTIONS
+                    .iter()
+                    .any(|(m, p)| *m == module && p.split("::").next() == Some(text)));
+        if checked_layer && (next_is_path || named_alone) && !leading_colons {
+            // Another layer named as its crate (`dsl::ast::Expr`, `use geometry;`).
+            let (paths, end) = use_tree(&t, i);
+            for (p, at) in &paths {
+                check_crate_path(p, *at, &mut out);
+            }
+            i = end.max(i + 1);
+            continue;
+        }
         if next_is_path || named_alone || leading_colons {
             check_extern(text, line, &mut out);
             if next_is_path {
@@ -569,31 +598,52 @@ fn module_of(rel: &Path) -> (String, Vec<String>) {
     }
 }
 
-#[test]
-fn src_keeps_the_layering_of_architecture_md() {
+/// Every Rust file of the product: (module, module path inside it, is a layer crate's file,
+/// display path, file). The root crate's `src/` holds `cli`, `repl` and `main`; each layer is
+/// `crates/<layer>/src`, its `lib.rs` the layer's root.
+fn product_files() -> Vec<(String, Vec<String>, bool, String, PathBuf)> {
+    let mut out = Vec::new();
     let src = root().join("src");
     let mut files = Vec::new();
     rust_files(&src, &mut files);
-    assert!(
-        files.len() > 20,
-        "src/ holds only {} .rs files",
-        files.len()
-    );
+    for f in files {
+        let rel = f.strip_prefix(&src).unwrap_or(&f).to_path_buf();
+        let (module, path) = module_of(&rel);
+        out.push((module, path, false, format!("src/{}", rel.display()), f));
+    }
+    for (layer, _, _) in LAYERS {
+        let dir = root().join("crates").join(layer).join("src");
+        if !dir.is_dir() {
+            continue;
+        }
+        let mut files = Vec::new();
+        rust_files(&dir, &mut files);
+        for f in files {
+            let rel = f.strip_prefix(&dir).unwrap_or(&f).to_path_buf();
+            let (_, mut path) = module_of(&rel);
+            if path.first().is_some_and(|p| p == "lib") {
+                path.clear();
+            }
+            path.insert(0, layer.to_string());
+            let shown = format!("crates/{layer}/src/{}", rel.display());
+            out.push((layer.to_string(), path, true, shown, f));
+        }
+    }
+    out
+}
+
+#[test]
+fn src_keeps_the_layering_of_architecture_md() {
+    let files = product_files();
+    assert!(files.len() > 20, "only {} .rs files", files.len());
     let mut problems = Vec::new();
-    for f in &files {
-        let rel = f.strip_prefix(&src).unwrap_or(f);
-        let (module, path) = module_of(rel);
+    // src/lib.rs re-exports every layer under its name; that list is what it is for.
+    for (module, path, member, shown, f) in files.iter().filter(|f| f.3 != "src/lib.rs") {
         let path: Vec<&str> = path.iter().map(String::as_str).collect();
         let text = fs::read_to_string(f).unwrap_or_else(|e| panic!("{}: {e}", f.display()));
-        let binary = rel == Path::new("main.rs");
-        for v in check_text(&module, &path, binary, &text) {
-            problems.push(format!(
-                "src/{}:{}: `{}`: {}",
-                rel.display(),
-                v.line,
-                v.found,
-                v.rule
-            ));
+        let binary = shown == "src/main.rs";
+        for v in check_source(module, &path, binary, *member, &text) {
+            problems.push(format!("{shown}:{}: `{}`: {}", v.line, v.found, v.rule));
         }
     }
     assert!(
@@ -605,46 +655,81 @@ fn src_keeps_the_layering_of_architecture_md() {
 
 #[test]
 fn every_module_of_src_has_a_row_and_every_row_a_module() {
-    let src = root().join("src");
-    let mut found: BTreeSet<String> = BTreeSet::from(["main".to_string()]);
-    for e in fs::read_dir(&src)
-        .expect("src/ exists")
-        .filter_map(Result::ok)
-    {
-        let p = e.path();
-        let name = p
-            .file_stem()
-            .map(|s| s.to_string_lossy().into_owned())
-            .unwrap_or_default();
-        if p.is_dir()
-            || (p.extension().is_some_and(|x| x == "rs") && name != "lib" && name != "main")
-        {
-            found.insert(name);
-        }
-    }
+    let found: BTreeSet<String> = product_files().into_iter().map(|f| f.0).collect();
     let table: BTreeSet<String> = LAYERS.iter().map(|(m, _, _)| m.to_string()).collect();
-    assert_eq!(found, table, "src/ modules against the layering table");
+    assert_eq!(
+        found, table,
+        "the product's modules against the layering table"
+    );
 }
 
-/// The crates of Cargo.toml's dependency sections.
-fn cargo_dependencies() -> BTreeSet<String> {
-    let text = fs::read_to_string(root().join("Cargo.toml")).expect("Cargo.toml");
+/// The dependency names of a manifest's dependency sections (`[dependencies]`,
+/// `[dev-dependencies]`, `[workspace.dependencies]`, target-specific ones).
+fn manifest_dependencies(path: &Path, dev: bool) -> BTreeSet<String> {
+    let text = fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
     let mut in_deps = false;
     let mut out = BTreeSet::new();
     for line in text.lines() {
         let line = line.trim();
         if line.starts_with('[') {
-            in_deps = line.ends_with("dependencies]");
+            in_deps = line.ends_with("dependencies]") && (dev || !line.contains("dev-"));
             continue;
         }
         if in_deps && let Some((name, _)) = line.split_once('=') {
-            let name = name.trim();
+            let name = name.trim().trim_end_matches(".workspace").trim();
             if !name.is_empty() && !name.starts_with('#') {
                 out.insert(name.to_string());
             }
         }
     }
     out
+}
+
+/// The crates of every manifest's dependency sections, layers left out.
+fn cargo_dependencies() -> BTreeSet<String> {
+    let mut out = manifest_dependencies(&root().join("Cargo.toml"), true);
+    for (layer, _, _) in LAYERS {
+        let m = root().join("crates").join(layer).join("Cargo.toml");
+        if m.exists() {
+            out.extend(manifest_dependencies(&m, true));
+        }
+    }
+    out.retain(|d| layer(d).is_none());
+    out
+}
+
+#[test]
+fn each_layer_crate_depends_on_what_its_row_says() {
+    let mut diffs = Vec::new();
+    for (layer, uses, ext) in LAYERS {
+        let m = root().join("crates").join(layer).join("Cargo.toml");
+        if !m.exists() {
+            continue;
+        }
+        let deps = manifest_dependencies(&m, false);
+        let excepted: BTreeSet<String> = EXCEPTIONS
+            .iter()
+            .filter(|(x, _)| x == layer)
+            .filter_map(|(_, p)| p.split("::").next())
+            .map(str::to_string)
+            .collect();
+        let want: BTreeSet<String> = uses
+            .iter()
+            .chain(ext.iter())
+            .map(|s| s.to_string())
+            .chain(excepted)
+            .collect();
+        let got: BTreeSet<String> = deps
+            .into_iter()
+            .filter(|d| !FREE_CRATES.contains(&d.as_str()))
+            .collect();
+        if got != want {
+            diffs.push(format!(
+                "crates/{layer}/Cargo.toml: depends on {got:?}, the table says {want:?}"
+            ));
+        }
+    }
+    assert!(diffs.is_empty(), "{}", diffs.join("\n"));
 }
 
 #[test]
@@ -739,7 +824,7 @@ fn architecture_md_states_the_table_the_test_enforces() {
     for line in section.lines().filter(|l| l.starts_with("- `")) {
         let names = backticked(line);
         let module = names.first().cloned().unwrap_or_default();
-        for p in names.iter().skip(1).filter(|p| p.starts_with("crate::")) {
+        for p in names.iter().skip(1).filter(|p| p.contains("::")) {
             exceptions.insert((module.clone(), p.clone()));
         }
     }
@@ -772,7 +857,7 @@ fn found(v: &[Violation]) -> Vec<(usize, &str)> {
 fn a_geometry_path_in_mechanics_fails_with_its_line() {
     let src = "use crate::units::Quantity;\n\nuse crate::geometry::Mesh;\n";
     let v = check_text("mechanics", &["mechanics", "cone"], false, src);
-    assert_eq!(found(&v), vec![(3, "crate::geometry::Mesh")]);
+    assert_eq!(found(&v), vec![(3, "geometry::Mesh")]);
     assert!(
         v[0].rule.contains("`mechanics` may use only units"),
         "{}",
@@ -802,10 +887,7 @@ fn parry_outside_geometry_and_clarabel_outside_mechanics_fail() {
 fn engine_may_not_name_geometry_or_mechanics() {
     let src = "use crate::dsl::ast::Expr;\nfn f(m: &crate::mechanics::Contact) {}\nuse crate::geometry as g;\n";
     let v = check_text("engine", &["engine", "eval"], false, src);
-    assert_eq!(
-        found(&v),
-        vec![(2, "crate::mechanics::Contact"), (3, "crate::geometry")]
-    );
+    assert_eq!(found(&v), vec![(2, "mechanics::Contact"), (3, "geometry")]);
 }
 
 #[test]
@@ -824,7 +906,7 @@ fn f() -> (&'static str, char, char) {
     // And something real after all that is still seen.
     let more = format!("{src}\nuse crate::planner::Plan;\n");
     let v = check_text("dsl", &["dsl", "parser"], false, &more);
-    assert_eq!(found(&v), vec![(11, "crate::planner::Plan")]);
+    assert_eq!(found(&v), vec![(11, "planner::Plan")]);
 }
 
 #[test]
@@ -834,7 +916,7 @@ fn use_groups_are_expanded() {
     let v = check_text("dsl", &["dsl"], false, src);
     assert_eq!(
         found(&v),
-        vec![(3, "crate::planner::Plan"), (3, "crate::planner::Status")]
+        vec![(3, "planner::Plan"), (3, "planner::Status")]
     );
     // A group's inner names are not read as crates: `crate::{geo::x}` is a module path.
     assert_eq!(
@@ -852,14 +934,14 @@ fn super_paths_that_climb_to_the_root_are_checked() {
         false,
         "use super::geometry::Mesh;",
     );
-    assert_eq!(found(&v), vec![(1, "crate::geometry::Mesh")]);
+    assert_eq!(found(&v), vec![(1, "geometry::Mesh")]);
     // src/repl/help.rs, inside `mod tests`: super::super is `repl`.
     let src = "mod tests {\n    use super::*;\n    fn f() { super::super::input::COMMANDS; }\n}\n";
     assert_eq!(check_text("repl", &["repl", "help"], false, src), vec![]);
     // Outside the inline module the same path climbs one level higher: to the root.
     let src = "mod tests {\n}\nfn f() { super::super::planner::plan(); }\n";
     let v = check_text("dsl", &["dsl", "check"], false, src);
-    assert_eq!(found(&v), vec![(3, "crate::planner::plan")]);
+    assert_eq!(found(&v), vec![(3, "planner::plan")]);
 }
 
 #[test]
@@ -868,10 +950,7 @@ fn exceptions_allow_only_their_paths() {
     let v = check_text("report", &["report", "build"], false, src);
     assert_eq!(
         found(&v),
-        vec![
-            (4, "crate::geometry::Mesh"),
-            (5, "crate::mechanics::quality")
-        ]
+        vec![(4, "geometry::Mesh"), (5, "mechanics::quality")]
     );
     // The same paths are not excepted in another module.
     let v = check_text(
@@ -880,20 +959,20 @@ fn exceptions_allow_only_their_paths() {
         false,
         "use crate::geometry::SweepOutcome;",
     );
-    assert_eq!(found(&v), vec![(1, "crate::geometry::SweepOutcome")]);
+    assert_eq!(found(&v), vec![(1, "geometry::SweepOutcome")]);
 }
 
 #[test]
 fn the_binary_may_call_only_the_cli() {
     let src = "fn main() { prehensile::cli::main(); prehensile::planner::plan(); }";
     let v = check_text("main", &[], true, src);
-    assert_eq!(found(&v), vec![(1, "crate::planner::plan")]);
+    assert_eq!(found(&v), vec![(1, "planner::plan")]);
 }
 
 #[test]
 fn units_and_dsl_use_nothing_above_them() {
     let v = check_text("units", &["units"], false, "use crate::dsl::ast::Expr;");
-    assert_eq!(found(&v), vec![(1, "crate::dsl::ast::Expr")]);
+    assert_eq!(found(&v), vec![(1, "dsl::ast::Expr")]);
     let v = check_text(
         "dsl",
         &["dsl", "check", "infer"],
@@ -902,6 +981,6 @@ fn units_and_dsl_use_nothing_above_them() {
     );
     assert_eq!(
         found(&v),
-        vec![(2, "crate::engine::Value"), (3, "crate::kb::KnowledgeBase")]
+        vec![(2, "engine::Value"), (3, "kb::KnowledgeBase")]
     );
 }
