@@ -31,7 +31,8 @@ def parser():
     p.add_argument("--set", action="append", choices=["random", "reference", "examples"],
                    help="object set (repeat for several; default random): random = "
                    "pybullet_data random_urdfs 000-499 at 10 mm per unit; reference = "
-                   "../shared/data/meshes/reference; examples = examples/*.grasp as written")
+                   "../shared/data/meshes/reference; examples = examples/*.grasp as written, "
+                   "planned with the simulated hand (see --example-hand)")
     p.add_argument("--first", type=int, help="random: the first N objects (1..500)")
     p.add_argument("--range", type=parse_range, dest="span",
                    help="random: objects A-B inclusive, within 0-499")
@@ -42,9 +43,12 @@ def parser():
     p.add_argument("--bin", help="the prehensile binary (default target/release/prehensile, "
                    "else target/debug/prehensile)")
     p.add_argument("--hand", default="robotiq_2f85",
-                   help="the hand for random and reference (default robotiq_2f85); examples "
-                   "keep their own unless --example-hand is given")
-    p.add_argument("--example-hand", help="plan the examples with this library hand")
+                   help="the simulated hand: every set is planned with it (default "
+                   "robotiq_2f85), the examples too unless --example-hand is given")
+    p.add_argument("--example-hand",
+                   help="plan the examples with this library hand instead of --hand; 'own' "
+                   "keeps each example's hand (its three-contact grips are then no grip, the "
+                   "simulator closing two pads only)")
     p.add_argument("--out", help="folder for the problems, plans and summary (default: a new "
                    "temporary folder); never inside the repository")
     p.add_argument("--vhacd-cache", help="keep the V-HACD decompositions of the reference and "
@@ -110,6 +114,7 @@ def main(argv=None):
         "seed": args.seed,
         "poses": args.poses,
         "hand": args.hand,
+        "example_hand": args.example_hand or args.hand,
         "binary": binary.name,
         "simulation": {
             "time_step": sim.TIME_STEP, "solver_iterations": sim.SOLVER_ITERATIONS,
@@ -152,7 +157,10 @@ def run_set(set_name, indices, args, binary, out, cid, skipped):
         listing = folder / "batch.txt"
         listing.write_text("\n".join(str(it.example) for it in items) + "\n")
         files = [it.example for it in items]
-        hand = args.example_hand
+        # The simulator closes a two-pad jaw of the plan's hand, so both the planner and the
+        # heuristic are measured with the hand simulated, unless asked to keep the examples'.
+        chosen = args.example_hand or args.hand
+        hand = None if chosen == "own" else chosen
     else:
         items = (objects.random_items(indices, skipped) if set_name == "random"
                  else objects.reference_items(cache, skipped=skipped))
