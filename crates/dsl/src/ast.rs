@@ -8,6 +8,7 @@
 //! [`SourceFile::strip_spans`] on both sides first.
 
 use serde::Serialize;
+use units::{Quantity, ResolvedUnit, UnitError, resolve_unit};
 
 /// Byte range `[start, end)` in one file.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
@@ -433,6 +434,32 @@ impl UnitExpr {
         }
         out
     }
+
+    /// The unit's dimension and factor to SI, from the unit table: `N*m` is a torque with
+    /// factor 1, `g` a mass with factor 1e-3. An unknown symbol or a `%` in a compound names
+    /// the offending term by its index in [`UnitExpr::terms`].
+    pub fn resolve(&self) -> Result<ResolvedUnit, UnitError> {
+        let terms: Vec<(&str, i8)> = self
+            .terms
+            .iter()
+            .map(|t| (t.symbol.as_str(), t.exponent))
+            .collect();
+        resolve_unit(&terms)
+    }
+}
+
+/// The quantity, in SI, that a number literal denotes: `350 g` is 0.35 kg, `5 mm` is 0.005 m,
+/// and a number with no unit is dimensionless. The one place a written unit becomes a value:
+/// the checker, the compiler, constant evaluation and taxonomy attributes all read literals
+/// through it, so they cannot disagree on a factor.
+pub fn literal_quantity(value: f64, unit: Option<&UnitExpr>) -> Result<Quantity, UnitError> {
+    match unit {
+        None => Ok(Quantity::scalar(value)),
+        Some(u) => {
+            let r = u.resolve()?;
+            Ok(Quantity::new(value * r.factor, r.dim))
+        }
+    }
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
@@ -815,5 +842,60 @@ impl StripSpans for ExprKind {
                 index.strip_spans();
             }
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use units::Dim;
+
+    fn unit(terms: &[(&str, i8)]) -> UnitExpr {
+        UnitExpr {
+            terms: terms
+                .iter()
+                .map(|(symbol, exponent)| UnitTerm {
+                    symbol: (*symbol).to_string(),
+                    exponent: *exponent,
+                    span: Span::DUMMY,
+                })
+                .collect(),
+            span: Span::DUMMY,
+        }
+    }
+
+    #[test]
+    fn literal_quantity_converts_to_si() {
+        // Exactly what `value * factor` gives: 350 * 1e-3 rounds to 0.35000000000000003.
+        assert_eq!(
+            literal_quantity(350.0, Some(&unit(&[("g", 1)]))),
+            Ok(Quantity::new(350.0 * 1e-3, Dim::MASS))
+        );
+        let torque = literal_quantity(2.0, Some(&unit(&[("N", 1), ("mm", 1)]))).unwrap();
+        assert_eq!(torque.dim, Dim::TORQUE);
+        assert!((torque.value - 2e-3).abs() < 1e-15);
+        let accel = literal_quantity(3.0, Some(&unit(&[("m", 1), ("s", -2)]))).unwrap();
+        assert_eq!(accel.dim, Dim::ACCELERATION);
+        assert_eq!(accel.value, 3.0);
+        assert_eq!(literal_quantity(7.0, None), Ok(Quantity::scalar(7.0)));
+        assert_eq!(
+            literal_quantity(50.0, Some(&unit(&[("%", 1)]))),
+            Ok(Quantity::scalar(0.5))
+        );
+    }
+
+    #[test]
+    fn literal_quantity_names_the_bad_term() {
+        assert_eq!(
+            literal_quantity(1.0, Some(&unit(&[("N", 1), ("furlong", 1)]))),
+            Err(UnitError::Unknown {
+                index: 1,
+                symbol: "furlong".to_string()
+            })
+        );
+        assert_eq!(
+            literal_quantity(1.0, Some(&unit(&[("%", 1), ("m", 1)]))),
+            Err(UnitError::PercentCompound { index: 0 })
+        );
     }
 }

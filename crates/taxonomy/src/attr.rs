@@ -4,8 +4,8 @@ use std::fmt;
 
 use serde::{Serialize, Serializer};
 
-use dsl::ast::{Expr, ExprKind, UnaryOp};
-use units::{Quantity, format_number, resolve_unit};
+use dsl::ast::{Expr, ExprKind, UnaryOp, literal_quantity};
+use units::{Quantity, format_number};
 
 /// A constant attribute value. Anything richer than a literal keeps its source shape as text.
 #[derive(Clone, Debug, PartialEq)]
@@ -27,21 +27,10 @@ impl AttrValue {
             ExprKind::Path(p) => AttrValue::Symbol(p.dotted()),
             ExprKind::Str(s) => AttrValue::Str(s.clone()),
             ExprKind::Bool(b) => AttrValue::Bool(*b),
-            ExprKind::Number { value, unit } => {
-                let terms: Vec<(&str, i8)> = unit
-                    .as_ref()
-                    .map(|u| {
-                        u.terms
-                            .iter()
-                            .map(|t| (t.symbol.as_str(), t.exponent))
-                            .collect()
-                    })
-                    .unwrap_or_default();
-                match resolve_unit(&terms) {
-                    Ok(r) => AttrValue::Number(Quantity::new(value * r.factor, r.dim)),
-                    Err(_) => AttrValue::Other(format_number(*value, 6)),
-                }
-            }
+            ExprKind::Number { value, unit } => match literal_quantity(*value, unit.as_ref()) {
+                Ok(q) => AttrValue::Number(q),
+                Err(_) => AttrValue::Other(format_number(*value, 6)),
+            },
             ExprKind::Unary {
                 op: UnaryOp::Neg,
                 expr: inner,

@@ -10,7 +10,7 @@ use super::super::types::{BuiltinSig, Ty};
 use super::CheckEnv;
 use super::shapes::shape_signatures;
 use super::symbols::{Symbols, is_entity_word};
-use units::{Dim, UnitError, resolve_unit, unit_symbols};
+use units::{Dim, UnitError, unit_symbols};
 
 /// A name bound by a rule (`pairs = ...`) or by `exists obstacle o`.
 #[derive(Clone, Debug)]
@@ -648,15 +648,10 @@ impl<'a> Infer<'a> {
                 ..Inferred::of(Ty::Quantity(Dim::DIMENSIONLESS))
             };
         };
-        let terms: Vec<(&str, i8)> = u
-            .terms
-            .iter()
-            .map(|t| (t.symbol.as_str(), t.exponent))
-            .collect();
-        match resolve_unit(&terms) {
-            Ok(r) => Inferred {
-                constant: Some(value * r.factor),
-                ..Inferred::of(Ty::Quantity(r.dim))
+        match literal_quantity(value, Some(u)) {
+            Ok(q) => Inferred {
+                constant: Some(q.value),
+                ..Inferred::of(Ty::Quantity(q.dim))
             },
             Err(UnitError::Unknown { index, symbol }) => {
                 let span = u.terms.get(index).map_or(u.span, |t| t.span);

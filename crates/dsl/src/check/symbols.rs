@@ -267,14 +267,8 @@ fn literal_type(e: &Expr) -> Ty {
     match &e.kind {
         ExprKind::Bool(_) | ExprKind::Known(_) => Ty::Bool,
         ExprKind::Str(_) => Ty::Str,
-        ExprKind::Number { unit: None, .. } => Ty::Quantity(units::Dim::DIMENSIONLESS),
-        ExprKind::Number { unit: Some(u), .. } => {
-            let terms: Vec<(&str, i8)> = u
-                .terms
-                .iter()
-                .map(|t| (t.symbol.as_str(), t.exponent))
-                .collect();
-            units::resolve_unit(&terms).map_or(Ty::Any, |r| Ty::Quantity(r.dim))
+        ExprKind::Number { value, unit } => {
+            literal_quantity(*value, unit.as_ref()).map_or(Ty::Any, |q| Ty::Quantity(q.dim))
         }
         _ => Ty::Any,
     }
