@@ -40,7 +40,6 @@ const LAYERS: &[(&str, &[&str], &[&str])] = &[
             "geo",
             "tobj",
             "stl_io",
-            "ply-rs",
             "foldhash",
         ],
     ),

@@ -6,6 +6,8 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
+use super::ply::PlyError;
+
 /// A problem that makes a mesh unusable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MeshError {
@@ -30,18 +32,35 @@ pub enum MeshError {
     AllDegenerate { triangles: usize },
 }
 
+/// Why the bytes of a mesh file do not parse as its format: the format's loader's error.
+#[derive(Debug, thiserror::Error)]
+pub enum ParseError {
+    /// tobj's error for an OBJ file.
+    #[error("{0}")]
+    Obj(tobj::LoadError),
+    /// stl_io's error for an STL file.
+    #[error("{0}")]
+    Stl(std::io::Error),
+    /// The PLY reader's error.
+    #[error(transparent)]
+    Ply(#[from] PlyError),
+}
+
 /// Any error of the geometry layer.
 #[derive(Debug, thiserror::Error)]
 pub enum GeometryError {
-    #[error("{}: cannot read the file: {message}", path.display())]
-    Read { path: PathBuf, message: String },
+    #[error("{}: cannot read the file: {source}", path.display())]
+    Read {
+        path: PathBuf,
+        source: std::io::Error,
+    },
     #[error("{}: unsupported mesh format {extension:?} (expected .obj, .stl or .ply)", path.display())]
     UnsupportedFormat { path: PathBuf, extension: String },
-    #[error("{}: not a valid {format} file: {message}", path.display())]
+    #[error("{}: not a valid {format} file: {source}", path.display())]
     Parse {
         path: PathBuf,
         format: &'static str,
-        message: String,
+        source: ParseError,
     },
     #[error("{}: {source}", path.display())]
     Mesh { path: PathBuf, source: MeshError },

@@ -1,12 +1,12 @@
-//! Reading meshes from OBJ (tobj), STL ASCII and binary (stl_io) and PLY (ply-rs). Each loader
-//! returns raw vertices (file units) and triangles; [`super::Mesh::new`] validates them.
+//! Reading meshes from OBJ (tobj), STL ASCII and binary (stl_io) and PLY ([`super::ply`]). Each
+//! loader returns raw vertices (file units) and triangles; [`super::Mesh::new`] validates them.
 
 use std::io::{BufReader, Cursor};
 use std::path::Path;
 
 use nalgebra::Point3;
 
-use super::error::{GeometryError, MeshError};
+use super::error::{GeometryError, MeshError, ParseError};
 
 /// The mesh formats understood, chosen by file extension (case-insensitive).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -50,9 +50,9 @@ pub type RawMesh = (Vec<Point3<f64>>, Vec<[u32; 3]>);
 /// Reads a mesh file into raw vertices (file units) and triangles.
 pub fn read_mesh_file(path: &Path) -> Result<RawMesh, GeometryError> {
     let format = MeshFormat::of_path(path)?;
-    let bytes = std::fs::read(path).map_err(|e| GeometryError::Read {
+    let bytes = std::fs::read(path).map_err(|source| GeometryError::Read {
         path: path.to_path_buf(),
-        message: e.to_string(),
+        source,
     })?;
     if format == MeshFormat::Obj {
         // tobj renumbers positions by first use; find bad coordinates in the file's own order.
@@ -63,10 +63,10 @@ pub fn read_mesh_file(path: &Path) -> Result<RawMesh, GeometryError> {
             });
         }
     }
-    read_mesh_bytes(&bytes, format).map_err(|message| GeometryError::Parse {
+    read_mesh_bytes(&bytes, format).map_err(|source| GeometryError::Parse {
         path: path.to_path_buf(),
         format: format.name(),
-        message,
+        source,
     })
 }
 
@@ -121,19 +121,19 @@ fn may_be_vertex_line(line: &[u8]) -> bool {
     }
 }
 
-/// Parses mesh bytes of a known format. The error is the loader's message.
-pub fn read_mesh_bytes(bytes: &[u8], format: MeshFormat) -> Result<RawMesh, String> {
+/// Parses mesh bytes of a known format; the error is the format's loader's.
+pub fn read_mesh_bytes(bytes: &[u8], format: MeshFormat) -> Result<RawMesh, ParseError> {
     if bytes.iter().all(|b| b.is_ascii_whitespace()) {
         return Ok((Vec::new(), Vec::new()));
     }
     match format {
         MeshFormat::Obj => read_obj(bytes),
         MeshFormat::Stl => read_stl(bytes),
-        MeshFormat::Ply => read_ply(bytes),
+        MeshFormat::Ply => Ok(super::ply::read_ply(bytes)?),
     }
 }
 
-fn read_obj(bytes: &[u8]) -> Result<RawMesh, String> {
+fn read_obj(bytes: &[u8]) -> Result<RawMesh, ParseError> {
     let options = tobj::LoadOptions {
         triangulate: true,
         single_index: false,
@@ -145,7 +145,7 @@ fn read_obj(bytes: &[u8]) -> Result<RawMesh, String> {
     let (models, _materials) = tobj::load_obj_buf(&mut reader, &options, |_| {
         Ok((Vec::new(), Default::default()))
     })
-    .map_err(|e| e.to_string())?;
+    .map_err(ParseError::Obj)?;
     let mut vertices = Vec::new();
     let mut triangles = Vec::new();
     for model in &models {
@@ -161,7 +161,7 @@ fn read_obj(bytes: &[u8]) -> Result<RawMesh, String> {
     Ok((vertices, triangles))
 }
 
-fn read_stl(bytes: &[u8]) -> Result<RawMesh, String> {
+fn read_stl(bytes: &[u8]) -> Result<RawMesh, ParseError> {
     // Many CAD exporters start binary STL headers with "solid", which stl_io then takes for ASCII.
     // A file whose length matches the binary layout exactly is binary: hide the word from stl_io.
     let mut data = bytes.to_vec();
@@ -178,7 +178,7 @@ fn read_stl(bytes: &[u8]) -> Result<RawMesh, String> {
         data.splice(5..5, [b' ']);
     }
     let mut cursor = Cursor::new(data);
-    let mesh = stl_io::read_stl(&mut cursor).map_err(|e| e.to_string())?;
+    let mesh = stl_io::read_stl(&mut cursor).map_err(ParseError::Stl)?;
     let vertices = mesh
         .vertices
         .iter()
@@ -189,65 +189,6 @@ fn read_stl(bytes: &[u8]) -> Result<RawMesh, String> {
         .iter()
         .map(|f| f.vertices.map(|i| u32::try_from(i).unwrap_or(u32::MAX)))
         .collect();
-    Ok((vertices, triangles))
-}
-
-fn read_ply(bytes: &[u8]) -> Result<RawMesh, String> {
-    use ply_rs::parser::Parser;
-    use ply_rs::ply::{DefaultElement, Property};
-
-    let parser = Parser::<DefaultElement>::new();
-    let mut reader = BufReader::new(Cursor::new(bytes));
-    let ply = parser.read_ply(&mut reader).map_err(|e| format!("{e}"))?;
-    let scalar = |p: Option<&Property>| -> Option<f64> {
-        match p? {
-            Property::Float(v) => Some(*v as f64),
-            Property::Double(v) => Some(*v),
-            Property::Char(v) => Some(*v as f64),
-            Property::UChar(v) => Some(*v as f64),
-            Property::Short(v) => Some(*v as f64),
-            Property::UShort(v) => Some(*v as f64),
-            Property::Int(v) => Some(*v as f64),
-            Property::UInt(v) => Some(*v as f64),
-            _ => None,
-        }
-    };
-    let mut vertices = Vec::new();
-    if let Some(list) = ply.payload.get("vertex") {
-        for (i, v) in list.iter().enumerate() {
-            let (Some(x), Some(y), Some(z)) =
-                (scalar(v.get("x")), scalar(v.get("y")), scalar(v.get("z")))
-            else {
-                return Err(format!("vertex {i} lacks a numeric x, y or z property"));
-            };
-            vertices.push(Point3::new(x, y, z));
-        }
-    }
-    let mut triangles = Vec::new();
-    if let Some(list) = ply.payload.get("face") {
-        for (i, f) in list.iter().enumerate() {
-            let prop = f.get("vertex_indices").or_else(|| f.get("vertex_index"));
-            let idx: Vec<i64> = match prop {
-                Some(Property::ListInt(v)) => v.iter().map(|&x| x as i64).collect(),
-                Some(Property::ListUInt(v)) => v.iter().map(|&x| x as i64).collect(),
-                Some(Property::ListShort(v)) => v.iter().map(|&x| x as i64).collect(),
-                Some(Property::ListUShort(v)) => v.iter().map(|&x| x as i64).collect(),
-                Some(Property::ListChar(v)) => v.iter().map(|&x| x as i64).collect(),
-                Some(Property::ListUChar(v)) => v.iter().map(|&x| x as i64).collect(),
-                _ => return Err(format!("face {i} lacks an integer vertex_indices list")),
-            };
-            let to_u32 = |x: i64| -> Result<u32, String> {
-                u32::try_from(x).map_err(|_| format!("face {i} has a negative or huge index {x}"))
-            };
-            // Fan triangulation: PLY polygons are planar and convex in practice.
-            if idx.len() >= 3 {
-                let a = to_u32(idx[0])?;
-                for w in idx[1..].windows(2) {
-                    triangles.push([a, to_u32(w[0])?, to_u32(w[1])?]);
-                }
-            }
-        }
-    }
     Ok((vertices, triangles))
 }
 

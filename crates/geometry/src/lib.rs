@@ -33,6 +33,7 @@ pub mod mass;
 pub mod mesh;
 pub mod model;
 pub mod pairs;
+pub mod ply;
 pub mod primitive;
 pub mod resting;
 pub mod sampling;
@@ -42,7 +43,7 @@ pub mod triples;
 pub use antipodal::{AntipodalPair, AntipodalParams, antipodal_pairs, antipodal_through};
 pub use approach::{approach_directions, approach_directions_every};
 pub use classify::{ClassScore, Classification, ShapeClass};
-pub use error::{GeometryError, GeometryWarning, MeshError};
+pub use error::{GeometryError, GeometryWarning, MeshError, ParseError};
 pub use facets::{
     Facet, FacetParams, SCAN_NOISE_ANGLE, SCAN_PLANE_SHARE, SCAN_ROUGH_SHARE, facets,
     facets_min_area, facets_with, rough_share,
