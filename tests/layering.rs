@@ -29,7 +29,7 @@ const LAYERS: &[(&str, &[&str], &[&str])] = &[
     ),
     // clap: `taxonomy::Format` derives `clap::ValueEnum` (footnote (1) of ARCHITECTURE.md).
     ("taxonomy", &["dsl", "units"], &["petgraph", "clap"]),
-    ("engine", &["dsl", "taxonomy", "units"], &[]),
+    ("engine", &["dsl", "taxonomy", "units"], &["foldhash"]),
     ("kb", &["dsl", "engine", "taxonomy"], &[]),
     (
         "geometry",

@@ -119,7 +119,7 @@ pub(crate) fn check_hand_option(
         return Ok(());
     }
     let names: Vec<&str> = kb.hands().keys().map(String::as_str).collect();
-    let hint = crate::engine::text::closest(name, names.iter().copied())
+    let hint = crate::dsl::suggest::closest(name, names.iter().copied())
         .map(|s| format!(" (did you mean `{s}`?)"))
         .unwrap_or_default();
     Err(input_error(

@@ -13,7 +13,7 @@ use crate::dsl::source::SourceMap;
 use crate::dsl::suggest::did_you_mean;
 use crate::dsl::types::Ty;
 use crate::engine::render::{TextOptions, firing_text, inference_text};
-use crate::engine::text::closest;
+use crate::dsl::suggest::closest;
 use crate::engine::{Location, RunOptions, Value, constant};
 use crate::taxonomy::{Format, RenderOptions};
 use crate::units::Quantity;

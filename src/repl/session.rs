@@ -235,7 +235,7 @@ impl Session {
     fn unknown_command(&self, word: &str) -> String {
         let mut candidates: Vec<&str> = super::input::COMMANDS.to_vec();
         candidates.extend(super::input::STATEMENT_WORDS);
-        let hint = crate::engine::text::closest(word, candidates)
+        let hint = crate::dsl::suggest::closest(word, candidates)
             .map(|c| format!(" (did you mean `{c}`?)"))
             .unwrap_or_default();
         self.error(format!(

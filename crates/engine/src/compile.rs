@@ -1160,7 +1160,7 @@ impl RuleCompiler<'_, '_, '_> {
     fn call(&mut self, func: &dsl::ast::Ident, args: &[dsl::ast::Arg], whole: &Expr) -> CExpr {
         let Some(b) = self.env.registry.get(&func.name).cloned() else {
             let names = self.env.registry.names();
-            let hint = crate::text::closest(&func.name, names.iter().copied())
+            let hint = dsl::suggest::closest(&func.name, names.iter().copied())
                 .map(|s| format!(" (did you mean `{s}`?)"))
                 .unwrap_or_default();
             self.err(func.span, format!("unknown builtin `{}`{hint}", func.name));

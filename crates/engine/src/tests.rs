@@ -549,7 +549,8 @@ fn builtin_calls_are_recorded_with_inputs_and_outputs() {
     let out = f.calls[0].result.clone().unwrap().as_quantity().unwrap();
     assert!((out.value - 0.5f64.atan()).abs() < 1e-12);
     assert_eq!(f.bindings[0].0, "limit");
-    // 2 atan(0.5) = 53.13 deg (DOMAIN.md).
+    // Two fingers on faces at psi hold when psi < 2 atan mu (R. S. Fearing, "Simplified grasping
+    // and manipulation with dextrous robot hands", 1986): 2 atan(0.5) = 53.13 deg.
     assert_eq!(inf.fact("object.max_angle").unwrap().text(), "53.13 deg");
 }
 

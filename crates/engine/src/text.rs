@@ -1,4 +1,4 @@
-//! Canonical text of expressions (for traces and `why-not`) and "did you mean" hints.
+//! Canonical text of expressions (for traces and `why-not`).
 
 use dsl::ast::{Expr, ExprKind, UnaryOp};
 use units::format_number;
@@ -74,58 +74,5 @@ pub fn expr_text(e: &Expr) -> String {
         ExprKind::Member { base, field } => format!("{}.{}", wrap(base, 9), field.name),
         ExprKind::Known(arg) => format!("known({})", expr_text(arg)),
         ExprKind::Index { base, index } => format!("{}[{}]", wrap(base, 9), expr_text(index)),
-    }
-}
-
-/// Edit distance counting an adjacent transposition as one edit (optimal string alignment).
-fn edit_distance(a: &str, b: &str) -> usize {
-    let a: Vec<char> = a.chars().collect();
-    let b: Vec<char> = b.chars().collect();
-    let w = b.len() + 1;
-    let mut d = vec![0usize; (a.len() + 1) * w];
-    for (i, row) in d.chunks_mut(w).enumerate() {
-        if let Some(first) = row.first_mut() {
-            *first = i;
-        }
-    }
-    for (j, cell) in d.iter_mut().take(w).enumerate() {
-        *cell = j;
-    }
-    for i in 1..=a.len() {
-        for j in 1..=b.len() {
-            let cost = usize::from(a[i - 1] != b[j - 1]);
-            let mut v = (d[(i - 1) * w + j] + 1)
-                .min(d[i * w + j - 1] + 1)
-                .min(d[(i - 1) * w + j - 1] + cost);
-            if i > 1 && j > 1 && a[i - 1] == b[j - 2] && a[i - 2] == b[j - 1] {
-                v = v.min(d[(i - 2) * w + j - 2] + 1);
-            }
-            d[i * w + j] = v;
-        }
-    }
-    d[a.len() * w + b.len()]
-}
-
-/// The closest candidate within a third of the word's length, if any.
-pub fn closest<'a>(word: &str, candidates: impl IntoIterator<Item = &'a str>) -> Option<&'a str> {
-    let limit = (word.chars().count() / 3).max(1);
-    candidates
-        .into_iter()
-        .map(|c| (edit_distance(word, c), c))
-        .filter(|(d, _)| *d <= limit)
-        .min()
-        .map(|(_, c)| c)
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-
-    #[test]
-    fn closest_hints() {
-        assert_eq!(closest("atna", ["atan", "abs", "max"]), Some("atan"));
-        assert_eq!(closest("zzz", ["atan", "abs"]), None);
-        assert_eq!(edit_distance("kitten", "sitting"), 3);
-        assert_eq!(edit_distance("ab", "ba"), 1);
     }
 }

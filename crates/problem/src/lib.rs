@@ -26,7 +26,7 @@ use std::any::Any;
 use std::path::{Path, PathBuf};
 
 use dsl::ast::{CaseDecl, EntityDecl, EntityKind, ExprKind, Item, Property, SourceFile, Span};
-use engine::text::closest;
+use dsl::suggest::closest;
 use engine::{
     EngineError, Inference, Input, InputEntity, LineIndex, Location, Provenance, RunOptions,
     Session, Value, constant,
