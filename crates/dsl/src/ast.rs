@@ -394,6 +394,26 @@ pub struct Expr {
     pub span: Span,
 }
 
+impl Expr {
+    /// Binding power of the expression's top, loosest lowest as in the grammar: a binary
+    /// operator's [`BinaryOp::precedence`], 3 for `not`, 5 for a range `..`, 8 for unary `-`,
+    /// 9 for an atom (literal, path, call, list, member). Printers parenthesize an operand
+    /// whose precedence is below its context's.
+    pub fn precedence(&self) -> u8 {
+        match &self.kind {
+            ExprKind::Binary { op, .. } => op.precedence(),
+            ExprKind::Range { .. } => 5,
+            ExprKind::Unary {
+                op: UnaryOp::Not, ..
+            } => 3,
+            ExprKind::Unary {
+                op: UnaryOp::Neg, ..
+            } => 8,
+            _ => 9,
+        }
+    }
+}
+
 /// One term of a unit: `m`, `s^2`; `exponent` is negative after `/`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct UnitTerm {

@@ -13,6 +13,8 @@
 //! (spans aside) with the same comments, so a formatter bug can never rewrite a file into
 //! something else.
 
+use std::fmt;
+
 use super::ast::*;
 use super::diagnostic::{Diagnostic, code};
 use super::parser::parse;
@@ -693,6 +695,24 @@ pub fn quote(v: &str) -> String {
     s
 }
 
+/// Writes items the way the language writes a list, `[a, b, c]`, each by its `Display`. Values
+/// shown in traces and taxonomy attributes print their lists through it, so a list reads the
+/// same wherever it appears.
+pub fn write_list<W, T>(w: &mut W, items: impl IntoIterator<Item = T>) -> fmt::Result
+where
+    W: fmt::Write + ?Sized,
+    T: fmt::Display,
+{
+    w.write_char('[')?;
+    for (i, x) in items.into_iter().enumerate() {
+        if i > 0 {
+            w.write_str(", ")?;
+        }
+        write!(w, "{x}")?;
+    }
+    w.write_char(']')
+}
+
 /// A number as the formatter writes it: the shortest text that reads back as the same `f64`,
 /// with an exponent only for very large or very small values.
 pub fn number(v: f64) -> String {
@@ -704,21 +724,6 @@ pub fn number(v: f64) -> String {
         format!("{v}")
     } else {
         format!("{v:e}")
-    }
-}
-
-/// Binding power of an expression's top, for parenthesization (see `BinaryOp::precedence`).
-fn prec(e: &Expr) -> u8 {
-    match &e.kind {
-        ExprKind::Binary { op, .. } => op.precedence(),
-        ExprKind::Range { .. } => 5,
-        ExprKind::Unary {
-            op: UnaryOp::Not, ..
-        } => 3,
-        ExprKind::Unary {
-            op: UnaryOp::Neg, ..
-        } => 8,
-        _ => 9,
     }
 }
 
@@ -758,18 +763,18 @@ fn expr(s: &mut String, e: &Expr) {
             s.push(']');
         }
         ExprKind::Range { lo, hi } => {
-            operand(s, lo, prec(lo) <= 5);
+            operand(s, lo, lo.precedence() <= 5);
             s.push_str(" .. ");
-            operand(s, hi, prec(hi) <= 5);
+            operand(s, hi, hi.precedence() <= 5);
         }
         ExprKind::Unary { op, expr: inner } => match op {
             UnaryOp::Not => {
                 s.push_str("not ");
-                operand(s, inner, prec(inner) < 3);
+                operand(s, inner, inner.precedence() < 3);
             }
             UnaryOp::Neg => {
                 s.push('-');
-                operand(s, inner, prec(inner) < 8);
+                operand(s, inner, inner.precedence() < 8);
             }
         },
         ExprKind::Binary { op, lhs, rhs } => {
@@ -789,12 +794,12 @@ fn expr(s: &mut String, e: &Expr) {
             operand(
                 s,
                 lhs,
-                prec(lhs) < p || (p == 4 && prec(lhs) == 4) || and_in_or(lhs),
+                lhs.precedence() < p || (p == 4 && lhs.precedence() == 4) || and_in_or(lhs),
             );
             s.push(' ');
             s.push_str(op.symbol());
             s.push(' ');
-            operand(s, rhs, prec(rhs) <= p || and_in_or(rhs));
+            operand(s, rhs, rhs.precedence() <= p || and_in_or(rhs));
         }
         ExprKind::Call { func, args } => {
             s.push_str(&func.name);
@@ -833,7 +838,7 @@ fn expr(s: &mut String, e: &Expr) {
         }
         // Postfix, as tight as a member: only an operator expression needs parentheses.
         ExprKind::Index { base, index } => {
-            operand(s, base, prec(base) < 9);
+            operand(s, base, base.precedence() < 9);
             s.push('[');
             expr(s, index);
             s.push(']');
@@ -854,6 +859,40 @@ mod tests {
         assert_eq!(number(2.50), "2.5");
         assert_eq!(number(1e3), "1000");
         assert_eq!(number(1e-7), "1e-7");
+    }
+
+    #[test]
+    fn lists_are_bracketed_and_comma_separated() {
+        let mut s = String::new();
+        write_list(&mut s, [1, 2, 3]).unwrap();
+        assert_eq!(s, "[1, 2, 3]");
+        s.clear();
+        write_list(&mut s, Vec::<&str>::new()).unwrap();
+        assert_eq!(s, "[]");
+    }
+
+    #[test]
+    fn precedence_follows_the_grammar() {
+        let top = |text: &str| {
+            crate::parser::parse_expr(FileId(0), text)
+                .map(|e| e.precedence())
+                .unwrap_or(0)
+        };
+        assert_eq!(top("a or b"), 1);
+        assert_eq!(top("a and b"), 2);
+        assert_eq!(top("not a"), 3);
+        assert_eq!(top("a < b"), 4);
+        assert_eq!(top("x in [1, 2]"), 4);
+        assert_eq!(top("1 .. 2"), 5);
+        assert_eq!(top("a + b"), 6);
+        assert_eq!(top("a * b"), 7);
+        assert_eq!(top("-a"), 8);
+        assert_eq!(top("f(a)"), 9);
+        // The printer's parentheses are where precedence needs them, and only there.
+        let printed = crate::parser::parse_expr(FileId(0), "(a + b) * c - (d * e)")
+            .map(|e| print_expr(&e))
+            .unwrap_or_default();
+        assert_eq!(printed, "(a + b) * c - d * e");
     }
 
     #[test]

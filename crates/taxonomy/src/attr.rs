@@ -5,6 +5,7 @@ use std::fmt;
 use serde::{Serialize, Serializer};
 
 use dsl::ast::{Expr, ExprKind, UnaryOp, literal_quantity};
+use dsl::format::write_list;
 use units::{Quantity, format_number};
 
 /// A constant attribute value. Anything richer than a literal keeps its source shape as text.
@@ -51,16 +52,7 @@ impl fmt::Display for AttrValue {
             AttrValue::Str(s) => write!(f, "{s:?}"),
             AttrValue::Bool(b) => write!(f, "{b}"),
             AttrValue::Number(q) => write!(f, "{q}"),
-            AttrValue::List(xs) => {
-                f.write_str("[")?;
-                for (i, x) in xs.iter().enumerate() {
-                    if i > 0 {
-                        f.write_str(", ")?;
-                    }
-                    write!(f, "{x}")?;
-                }
-                f.write_str("]")
-            }
+            AttrValue::List(xs) => write_list(f, xs),
         }
     }
 }
