@@ -284,23 +284,27 @@ trait Values {
     fn next(&mut self, ty: Scalar) -> Result<f64, Fault>;
 }
 
+/// The whitespace-separated words of an ASCII data section.
 struct Ascii<'a> {
-    words: std::iter::Filter<std::slice::Split<'a, u8, fn(&u8) -> bool>, fn(&&[u8]) -> bool>,
+    rest: &'a [u8],
 }
 
 impl<'a> Ascii<'a> {
-    fn new(data: &'a [u8]) -> Ascii<'a> {
-        let blank: fn(&u8) -> bool = |b| b.is_ascii_whitespace();
-        let filled: fn(&&[u8]) -> bool = |w| !w.is_empty();
-        Ascii {
-            words: data.split(blank).filter(filled),
-        }
+    fn word(&mut self) -> Option<&'a [u8]> {
+        let start = self.rest.iter().position(|b| !b.is_ascii_whitespace())?;
+        let rest = &self.rest[start..];
+        let len = rest
+            .iter()
+            .position(|b| b.is_ascii_whitespace())
+            .unwrap_or(rest.len());
+        self.rest = &rest[len..];
+        Some(&rest[..len])
     }
 }
 
 impl Values for Ascii<'_> {
     fn next(&mut self, ty: Scalar) -> Result<f64, Fault> {
-        let word = self.words.next().ok_or(Fault::Truncated)?;
+        let word = self.word().ok_or(Fault::Truncated)?;
         let word = std::str::from_utf8(word).map_err(|_| Fault::BadNumber)?;
         // Each type parses as itself, so an out-of-range integer is an error and a float
         // rounds as the writer's float did.
@@ -392,7 +396,7 @@ pub fn read_ply(bytes: &[u8]) -> Result<RawMesh, PlyError> {
     let mut binary;
     let values: &mut dyn Values = match header.encoding {
         Encoding::Ascii => {
-            ascii = Ascii::new(data);
+            ascii = Ascii { rest: data };
             &mut ascii
         }
         Encoding::Little | Encoding::Big => {
