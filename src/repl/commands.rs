@@ -248,20 +248,7 @@ impl Session {
         let ty = match sy.slot(kind, slot) {
             Some(info) => info.ty.clone(),
             None if sy.schema_kinds.contains(kind) => {
-                let names: Vec<&str> = sy
-                    .slots
-                    .get(kind)
-                    .map(|t| t.keys().map(String::as_str).collect())
-                    .unwrap_or_default();
-                let d = Diagnostic::at(
-                    Severity::Error,
-                    code::UNKNOWN_SLOT,
-                    id,
-                    slot_span,
-                    format!("unknown slot `{slot}` of `{kind}`"),
-                    "not declared",
-                )
-                .with_opt_note(did_you_mean(slot, names.iter().copied()));
+                let d = sy.unknown_slot(kind, slot, id, slot_span);
                 return Err(self.render(&[d], &sources));
             }
             None => Ty::Any,

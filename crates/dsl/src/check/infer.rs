@@ -276,22 +276,10 @@ impl<'a> Infer<'a> {
         let mut inf = match self.sy.slot(kind, &slot.name) {
             Some(info) => Inferred::of(info.ty.clone()),
             None if self.sy.schema_kinds.contains(kind) => {
-                let names: Vec<&str> = self
+                let d = self
                     .sy
-                    .slots
-                    .get(kind)
-                    .map(|t| t.keys().map(String::as_str).collect())
-                    .unwrap_or_default();
-                let d = Diagnostic::at(
-                    Severity::Error,
-                    code::UNKNOWN_SLOT,
-                    self.file,
-                    slot.span,
-                    format!("unknown slot `{}` of `{kind}`", slot.name),
-                    "not declared",
-                )
-                .with_opt_note(did_you_mean(&slot.name, names.iter().copied()))
-                .with_note(format!(
+                    .unknown_slot(kind, &slot.name, self.file, slot.span)
+                    .with_note(format!(
                     "declare it in a `slots {kind}` block, or derive it with `derive {kind}.{} = ...`",
                     slot.name
                 ));

@@ -613,23 +613,10 @@ fn property_slot(cx: &mut Infer<'_>, kind: &str, p: &Property, value: &Inferred)
         None if cx.sy.schema_kinds.contains(kind)
             && !KEYWORD_KEYS.contains(&p.key.name.as_str()) =>
         {
-            let names: Vec<&str> = cx
-                .sy
-                .slots
-                .get(kind)
-                .map(|t| t.keys().map(String::as_str).collect())
-                .unwrap_or_default();
             cx.diags.push(
-                Diagnostic::at(
-                    Severity::Error,
-                    code::UNKNOWN_SLOT,
-                    cx.file,
-                    p.key.span,
-                    format!("unknown slot `{}` of `{kind}`", p.key.name),
-                    "not declared",
-                )
-                .with_opt_note(did_you_mean(&p.key.name, names.iter().copied()))
-                .with_note(format!("declare it in a `slots {kind}` block")),
+                cx.sy
+                    .unknown_slot(kind, &p.key.name, cx.file, p.key.span)
+                    .with_note(format!("declare it in a `slots {kind}` block")),
             );
         }
         None => {}

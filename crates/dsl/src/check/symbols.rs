@@ -111,6 +111,22 @@ impl Symbols {
     pub fn slot(&self, kind: &str, slot: &str) -> Option<&SlotInfo> {
         self.slots.get(kind).and_then(|s| s.get(slot))
     }
+
+    /// The error for `kind.slot` when `kind` has a schema that does not declare `slot`
+    /// (E0103 at `span`, with the nearest declared slot as a hint). The checker adds how to
+    /// declare it; the REPL's `set` reports it as is.
+    pub fn unknown_slot(&self, kind: &str, slot: &str, file: FileId, span: Span) -> Diagnostic {
+        let names = self.slots.get(kind).into_iter().flat_map(|t| t.keys());
+        Diagnostic::at(
+            Severity::Error,
+            code::UNKNOWN_SLOT,
+            file,
+            span,
+            format!("unknown slot `{slot}` of `{kind}`"),
+            "not declared",
+        )
+        .with_opt_note(did_you_mean(slot, names.map(String::as_str)))
+    }
 }
 
 fn site(file: FileId, span: Span) -> Site {
