@@ -2,22 +2,12 @@
 
 use std::process::{Command, Output};
 
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{stderr, stdout};
+
 fn choose(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_prehensile"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .arg("choose")
-        .args(["--kb", "tests/data/kb/mini"])
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    cli::run(&[&["choose", "--kb", "tests/data/kb/mini"], args].concat())
 }
 
 #[test]
@@ -260,12 +250,7 @@ fn mesh_objects_load_relative_to_the_problem_file() {
 
 /// `choose` with the shipped knowledge base (or `--kb` given in `args`).
 fn choose_shipped(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_prehensile"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .arg("choose")
-        .args(args)
-        .output()
-        .expect("the binary runs")
+    cli::run(&[&["choose"], args].concat())
 }
 
 fn json(o: &Output) -> serde_json::Value {

@@ -7,21 +7,12 @@ use std::process::{Command, Output};
 
 use serde_json::Value;
 
+#[path = "support/cli.rs"]
+mod cli;
+use cli::{stderr, stdout};
+
 fn run(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_prehensile"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .arg("plan")
-        .args(args)
-        .output()
-        .expect("the binary runs")
-}
-
-fn stdout(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stdout).into_owned()
-}
-
-fn stderr(o: &Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
+    cli::run(&[&["plan"], args].concat())
 }
 
 fn json(o: &Output) -> Value {

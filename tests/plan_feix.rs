@@ -2,15 +2,13 @@
 //! Feix grasps Cutkosky lacks planned by the families of src/planner/realise.rs.
 
 use std::path::{Path, PathBuf};
-use std::process::{Command, Output};
+use std::process::Output;
+
+#[path = "support/cli.rs"]
+mod cli;
 
 fn plan(args: &[&str]) -> Output {
-    Command::new(env!("CARGO_BIN_EXE_prehensile"))
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .arg("plan")
-        .args(args)
-        .output()
-        .expect("the binary runs")
+    cli::run(&[&["plan"], args].concat())
 }
 
 fn json(o: &Output) -> serde_json::Value {
