@@ -100,18 +100,6 @@ const LAYERS: &[(&str, &[&str], &[&str])] = &[
     ("main", &["cli"], &["libc"]),
 ];
 
-/// Known breaks of the rules, allowed path by path (a path that starts with one of these), so
-/// that any other use of the same module still fails. Each is listed under "Exceptions" in
-/// ARCHITECTURE.md.
-const EXCEPTIONS: &[(&str, &str)] = &[
-    // The plan (planner/result.rs) carries these solver types as they are, and report/build.rs
-    // matches on them: "report knows no solver internals" does not hold yet.
-    ("report", "geometry::SweepOutcome"),
-    ("report", "mechanics::slip::PadPressure"),
-    ("report", "mechanics::force_angle::FingerState"),
-    ("report", "mechanics::force_angle::Rotation"),
-];
-
 /// Crates any module may use: data and errors, and the dev-dependencies (test modules in src/).
 const FREE_CRATES: &[&str] = &[
     "serde",
@@ -425,27 +413,18 @@ fn check_source(
         if target == module || target == "self" || target == "*" || uses.contains(&&**target) {
             return;
         }
-        let full = path.join("::");
-        let excepted = EXCEPTIONS.iter().any(|(m, p)| {
-            *m == module && {
-                let want: Vec<&str> = p.split("::").collect();
-                path.len() >= want.len() && path.iter().zip(&want).all(|(a, b)| a == b)
-            }
+        out.push(Violation {
+            line,
+            found: path.join("::"),
+            rule: format!(
+                "`{module}` may use only {}",
+                if uses.is_empty() {
+                    "no other module of the crate".to_string()
+                } else {
+                    uses.join(", ")
+                }
+            ),
         });
-        if !excepted {
-            out.push(Violation {
-                line,
-                found: full,
-                rule: format!(
-                    "`{module}` may use only {}",
-                    if uses.is_empty() {
-                        "no other module of the crate".to_string()
-                    } else {
-                        uses.join(", ")
-                    }
-                ),
-            });
-        }
     };
     let check_extern = |name: &str, line: usize, out: &mut Vec<Violation>| {
         if confined.contains(name) && !allowed_ext.contains(name) {
@@ -525,13 +504,8 @@ fn check_source(
         let named_alone = matches!(prev, Some("use"))
             || (prev == Some("crate") && i >= 2 && t[i - 2].text == "extern");
         // In a layer's crate Cargo already refuses a layer it does not depend on (a name like
-        // `builtins` there is a module of its own); what is left to check is that an excepted
-        // dependency is used only by the excepted paths.
-        let checked_layer = layer(text).is_some()
-            && (!member
-                || EXCEPTIONS
-                    .iter()
-                    .any(|(m, p)| *m == module && p.split("::").next() == Some(text)));
+        // `builtins` there is a module of its own).
+        let checked_layer = layer(text).is_some() && !member;
         if checked_layer && (next_is_path || named_alone) && !leading_colons {
             // Another layer named as its crate (`dsl::ast::Expr`, `use geometry;`).
             let (paths, end) = use_tree(&t, i);
@@ -706,17 +680,10 @@ fn each_layer_crate_depends_on_what_its_row_says() {
             continue;
         }
         let deps = manifest_dependencies(&m, false);
-        let excepted: BTreeSet<String> = EXCEPTIONS
-            .iter()
-            .filter(|(x, _)| x == layer)
-            .filter_map(|(_, p)| p.split("::").next())
-            .map(str::to_string)
-            .collect();
         let want: BTreeSet<String> = uses
             .iter()
             .chain(ext.iter())
             .map(|s| s.to_string())
-            .chain(excepted)
             .collect();
         let got: BTreeSet<String> = deps
             .into_iter()
@@ -814,26 +781,9 @@ fn architecture_md_states_the_table_the_test_enforces() {
         diffs.join("\n")
     );
 
-    let mut exceptions = BTreeSet::new();
-    let section = doc
-        .split("## Exceptions")
-        .nth(1)
-        .and_then(|s| s.split("\n## ").next())
-        .unwrap_or_default();
-    for line in section.lines().filter(|l| l.starts_with("- `")) {
-        let names = backticked(line);
-        let module = names.first().cloned().unwrap_or_default();
-        for p in names.iter().skip(1).filter(|p| p.contains("::")) {
-            exceptions.insert((module.clone(), p.clone()));
-        }
-    }
-    let want: BTreeSet<(String, String)> = EXCEPTIONS
-        .iter()
-        .map(|(m, p)| (m.to_string(), p.to_string()))
-        .collect();
-    assert_eq!(
-        exceptions, want,
-        "ARCHITECTURE.md's exceptions against EXCEPTIONS"
+    assert!(
+        !doc.contains("## Exceptions"),
+        "the layering has no exceptions: a break of the arrows is fixed, not documented"
     );
 
     let free_line = doc
@@ -941,24 +891,6 @@ fn super_paths_that_climb_to_the_root_are_checked() {
     let src = "mod tests {\n}\nfn f() { super::super::planner::plan(); }\n";
     let v = check_text("dsl", &["dsl", "check"], false, src);
     assert_eq!(found(&v), vec![(3, "planner::plan")]);
-}
-
-#[test]
-fn exceptions_allow_only_their_paths() {
-    let src = "fn f(s: &crate::geometry::SweepOutcome) {}\nfn g() { let _ = crate::geometry::SweepOutcome::Clear; }\nuse crate::mechanics::force_angle::{FingerState, Rotation};\nuse crate::geometry::Mesh;\nuse crate::mechanics::quality;\n";
-    let v = check_text("report", &["report", "build"], false, src);
-    assert_eq!(
-        found(&v),
-        vec![(4, "geometry::Mesh"), (5, "mechanics::quality")]
-    );
-    // The same paths are not excepted in another module.
-    let v = check_text(
-        "engine",
-        &["engine"],
-        false,
-        "use crate::geometry::SweepOutcome;",
-    );
-    assert_eq!(found(&v), vec![(1, "geometry::SweepOutcome")]);
 }
 
 #[test]

@@ -540,7 +540,7 @@ fn non_prehensile(
             friction_angle: 0.0,
             curve: None,
             normal_couple: None,
-            motion: mechanics::force_angle::Rotation::None,
+            motion: result::Rotation::None,
             settles_at: None,
         },
         Phase::StableGrasp {

@@ -110,7 +110,7 @@ pub fn two_finger(
         direction: v(&g.approach),
         standoff: g.standoff,
         opening: g.pre_grasp_width,
-        sweep: g.sweep.clone(),
+        sweep: g.sweep.as_ref().map(Into::into),
     };
 
     let ta = (g.contacts[0] - g.point).dot(&u);
@@ -219,9 +219,9 @@ pub fn two_finger(
         summary: grab_summary,
         alpha: Some([alpha1, alpha2]),
         friction_angle: phi,
-        curve,
+        curve: curve.as_ref().map(Into::into),
         normal_couple: Some(couple),
-        motion: at0.rotation,
+        motion: at0.rotation.into(),
         settles_at: settle,
     };
 

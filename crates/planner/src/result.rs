@@ -8,12 +8,11 @@
 use serde::Serialize;
 
 use engine::Why;
-use geometry::{SweepOutcome, SweepTarget};
 use mechanics::distribution::{Distribution, DistributionComparison};
-use mechanics::force_angle::{FingerCouple, ForceAngleCurve, Rotation};
+use mechanics::force_angle::FingerCouple;
 use mechanics::graspability::Graspability;
 use mechanics::robust::RobustReport;
-use mechanics::slip::{RotationalGrip, TranslationalGrip, Twist};
+use mechanics::slip::{Load, TranslationalGrip, Twist};
 use mechanics::stability::{ClosureCheck, ConeCheck, Equilibrium};
 
 use super::filters::Reason;
@@ -360,6 +359,288 @@ pub struct SlipMargin<T> {
     pub safety_achieved: Option<f64>,
 }
 
+// The plan holds its own copies of the solver results a report reads by variant (the sweep's
+// outcome, the pads' pressure, the force-angle states), so that a renderer matches on plan types
+// and needs neither geometry nor mechanics. Each copy serialises exactly as its source does.
+
+/// What the approach sweep met: the plan's copy of `geometry::SweepOutcome`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+#[serde(tag = "result", rename_all = "snake_case")]
+pub enum Sweep {
+    /// Nothing touched on the way from the standoff to the grip pose.
+    Clear,
+    /// The first contact: which part of the hand hit what, after travelling `distance` (m) of
+    /// the standoff.
+    Hit {
+        /// What was hit.
+        target: Obstruction,
+        /// The part of the hand that hit it.
+        part: HandPart,
+        /// How far the hand had travelled (m).
+        distance: f64,
+    },
+}
+
+impl From<&geometry::SweepOutcome> for Sweep {
+    fn from(s: &geometry::SweepOutcome) -> Sweep {
+        match s {
+            geometry::SweepOutcome::Clear => Sweep::Clear,
+            geometry::SweepOutcome::Hit {
+                target,
+                part,
+                distance,
+            } => Sweep::Hit {
+                target: target.into(),
+                part: (*part).into(),
+                distance: *distance,
+            },
+        }
+    }
+}
+
+/// What a sweep ran into: the plan's copy of `geometry::SweepTarget`.
+#[derive(Clone, Debug, PartialEq, Eq, Serialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
+pub enum Obstruction {
+    /// The support plane the object stands on.
+    Support,
+    /// An obstacle of the scene, by its index and name.
+    Obstacle {
+        /// Position in the problem's obstacle list.
+        index: usize,
+        /// The obstacle's name.
+        name: String,
+    },
+    /// The object being grasped.
+    Object,
+}
+
+impl Obstruction {
+    /// The obstruction in words ("the support plane", "obstacle shelf").
+    pub fn words(&self) -> String {
+        match self {
+            Obstruction::Support => "the support plane".to_string(),
+            Obstruction::Obstacle { name, .. } => format!("obstacle {name}"),
+            Obstruction::Object => "the object itself".to_string(),
+        }
+    }
+}
+
+impl From<&geometry::SweepTarget> for Obstruction {
+    fn from(t: &geometry::SweepTarget) -> Obstruction {
+        match t {
+            geometry::SweepTarget::Support => Obstruction::Support,
+            geometry::SweepTarget::Obstacle { index, name } => Obstruction::Obstacle {
+                index: *index,
+                name: name.clone(),
+            },
+            geometry::SweepTarget::Object => Obstruction::Object,
+        }
+    }
+}
+
+/// A part of a parallel-jaw hand: the plan's copy of `geometry::GripperPart`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum HandPart {
+    /// The finger on the -v_o side.
+    FingerA,
+    /// The finger on the +v_o side.
+    FingerB,
+    /// The palm.
+    Palm,
+}
+
+impl HandPart {
+    /// The part's name in words ("finger a", "palm").
+    pub fn words(self) -> &'static str {
+        match self {
+            HandPart::FingerA => "finger a",
+            HandPart::FingerB => "finger b",
+            HandPart::Palm => "palm",
+        }
+    }
+}
+
+impl From<geometry::GripperPart> for HandPart {
+    fn from(p: geometry::GripperPart) -> HandPart {
+        match p {
+            geometry::GripperPart::FingerA => HandPart::FingerA,
+            geometry::GripperPart::FingerB => HandPart::FingerB,
+            geometry::GripperPart::Palm => HandPart::Palm,
+        }
+    }
+}
+
+/// The pressure over a contact pad, which sets its torsion capacity: the plan's copy of
+/// `mechanics::slip::PadPressure`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum PadPressure {
+    /// Uniform pressure (rigid flat pads).
+    Uniform,
+    /// Hertzian pressure (elastic pads).
+    Hertz,
+}
+
+impl From<mechanics::slip::PadPressure> for PadPressure {
+    fn from(p: mechanics::slip::PadPressure) -> PadPressure {
+        match p {
+            mechanics::slip::PadPressure::Uniform => PadPressure::Uniform,
+            mechanics::slip::PadPressure::Hertz => PadPressure::Hertz,
+        }
+    }
+}
+
+/// The squeeze needed against rotational slip: the plan's copy of
+/// `mechanics::slip::RotationalGrip`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct RotationalGrip {
+    /// The load the grip holds.
+    pub load: Load,
+    /// Pads pressing on the part.
+    pub faces: u32,
+    /// Friction coefficient between pad and part.
+    pub mu: f64,
+    /// Distance from the load's line of action to the grip axis (m).
+    pub eccentricity: f64,
+    /// Pad radius (m).
+    pub pad_radius: f64,
+    /// The pads' pressure distribution.
+    pub pressure: PadPressure,
+    /// `m (g + a) d S` (N m).
+    pub torque: f64,
+    /// Squeeze per jaw (N): `torque / (n k mu a)`.
+    pub per_jaw: f64,
+}
+
+impl From<&mechanics::slip::RotationalGrip> for RotationalGrip {
+    fn from(r: &mechanics::slip::RotationalGrip) -> RotationalGrip {
+        RotationalGrip {
+            load: r.load,
+            faces: r.faces,
+            mu: r.mu,
+            eccentricity: r.eccentricity,
+            pad_radius: r.pad_radius,
+            pressure: r.pressure.into(),
+            torque: r.torque,
+            per_jaw: r.per_jaw,
+        }
+    }
+}
+
+/// Whether a finger sticks or slips: the plan's copy of `mechanics::force_angle::FingerState`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum FingerState {
+    /// The force lies inside the friction cone.
+    Stick,
+    /// The force lies outside the friction cone.
+    Slip,
+}
+
+impl From<mechanics::force_angle::FingerState> for FingerState {
+    fn from(f: mechanics::force_angle::FingerState) -> FingerState {
+        match f {
+            mechanics::force_angle::FingerState::Stick => FingerState::Stick,
+            mechanics::force_angle::FingerState::Slip => FingerState::Slip,
+        }
+    }
+}
+
+/// A sense of rotation in the plane: the plan's copy of `mechanics::force_angle::Rotation`.
+#[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
+#[serde(rename_all = "lowercase")]
+pub enum Rotation {
+    /// Counter-clockwise (positive `beta`).
+    Ccw,
+    /// Clockwise.
+    Cw,
+    /// No rotation.
+    None,
+}
+
+impl Rotation {
+    /// The JSON name (`ccw`, `cw`, `none`).
+    pub fn name(self) -> &'static str {
+        match self {
+            Rotation::Ccw => "ccw",
+            Rotation::Cw => "cw",
+            Rotation::None => "none",
+        }
+    }
+}
+
+impl From<mechanics::force_angle::Rotation> for Rotation {
+    fn from(r: mechanics::force_angle::Rotation) -> Rotation {
+        match r {
+            mechanics::force_angle::Rotation::Ccw => Rotation::Ccw,
+            mechanics::force_angle::Rotation::Cw => Rotation::Cw,
+            mechanics::force_angle::Rotation::None => Rotation::None,
+        }
+    }
+}
+
+/// One sample of the force-angle curve: the plan's copy of
+/// `mechanics::force_angle::ForceAngleSample`.
+#[derive(Clone, Copy, Debug, PartialEq, Serialize)]
+pub struct ForceAngleSample {
+    /// Rotation of the part (rad, counter-clockwise).
+    pub beta: f64,
+    /// Force angle at finger 1 (rad).
+    pub alpha1: f64,
+    /// Force angle at finger 2 (rad).
+    pub alpha2: f64,
+    /// Whether finger 1 sticks.
+    pub finger1: FingerState,
+    /// Whether finger 2 sticks.
+    pub finger2: FingerState,
+    /// The sense in which the part turns from here (none when both stick).
+    pub rotation: Rotation,
+}
+
+/// The force angles of a two-finger grip over a range of part rotations: the plan's copy of
+/// `mechanics::force_angle::ForceAngleCurve`.
+#[derive(Clone, Debug, PartialEq, Serialize)]
+pub struct ForceAngleCurve {
+    /// Vertex angle between the gripped faces (rad).
+    pub psi: f64,
+    /// Friction coefficient.
+    pub mu: f64,
+    /// `atan mu` (rad).
+    pub friction_angle: f64,
+    /// Offset of the grip from the symmetric placement at `beta = 0` (rad).
+    pub offset: f64,
+    /// The rotations for which both fingers stick, `[low, high]`; `None` when `|psi| > 2 phi`.
+    pub stable_window: Option<[f64; 2]>,
+    /// The curve, in increasing `beta`.
+    pub samples: Vec<ForceAngleSample>,
+}
+
+impl From<&mechanics::force_angle::ForceAngleCurve> for ForceAngleCurve {
+    fn from(c: &mechanics::force_angle::ForceAngleCurve) -> ForceAngleCurve {
+        ForceAngleCurve {
+            psi: c.psi,
+            mu: c.mu,
+            friction_angle: c.friction_angle,
+            offset: c.offset,
+            stable_window: c.stable_window,
+            samples: c
+                .samples
+                .iter()
+                .map(|s| ForceAngleSample {
+                    beta: s.beta,
+                    alpha1: s.alpha1,
+                    alpha2: s.alpha2,
+                    finger1: s.finger1.into(),
+                    finger2: s.finger2.into(),
+                    rotation: s.rotation.into(),
+                })
+                .collect(),
+        }
+    }
+}
+
 /// One weighted ranking term.
 #[derive(Clone, Debug, Serialize)]
 pub struct ScoreTerm {
@@ -462,7 +743,7 @@ pub enum Phase {
         /// Opening during the approach (m).
         opening: f64,
         /// What the sweep met (`clear` for the chosen grip; absent when not swept).
-        sweep: Option<SweepOutcome>,
+        sweep: Option<Sweep>,
     },
     /// The fingers close until they touch.
     InitialTouch {
@@ -662,12 +943,8 @@ pub struct SettingSource {
 }
 
 /// A target of the sweep in words (for rejection details).
-pub fn target_text(t: &SweepTarget) -> String {
-    match t {
-        SweepTarget::Support => "the support plane".to_string(),
-        SweepTarget::Obstacle { name, .. } => format!("obstacle {name}"),
-        SweepTarget::Object => "the object itself".to_string(),
-    }
+pub fn target_text(t: &geometry::SweepTarget) -> String {
+    Obstruction::from(t).words()
 }
 
 impl Plan {

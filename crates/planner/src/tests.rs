@@ -4,7 +4,6 @@ use nalgebra::{Point3, Vector3};
 
 use engine::{Choice, Name, NodeRef, Realisation};
 use geometry::{GripPose, ParallelJaw};
-use mechanics::force_angle::Rotation;
 
 use super::candidates::{self, PairCandidate};
 use super::collision::reach_shift;
@@ -13,7 +12,7 @@ use super::filters::{Reason, Tally};
 use super::phases::{TwoFingerGrip, two_finger};
 use super::rank::{Criteria, EPSILON_FULL, score};
 use super::realise::{Family, HUMAN_PINCH_OPENING, Kind, WRAP_FORCE_FACTOR, strategy};
-use super::result::{Phase, RejectionExample, Source, Weights, round_sig};
+use super::result::{Phase, RejectionExample, Rotation, Source, Weights, round_sig};
 use super::settings::HandModel;
 use mechanics::slip::PadPressure;
 

@@ -501,7 +501,7 @@ fn triple_phases(
             direction: v3(&f.approach),
             standoff: inp.standoff,
             opening: pre,
-            sweep: Some(sweep),
+            sweep: Some((&sweep).into()),
         },
         Phase::InitialTouch {
             summary: if first.len() == 3 {
@@ -522,7 +522,7 @@ fn triple_phases(
             friction_angle: inp.ctx.mu.max(0.0).atan(),
             curve: None,
             normal_couple: None,
-            motion: mechanics::force_angle::Rotation::None,
+            motion: super::result::Rotation::None,
             settles_at: None,
         },
         Phase::StableGrasp {

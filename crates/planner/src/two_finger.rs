@@ -761,7 +761,7 @@ fn ranked_grip(
             safety_achieved: achieved(e.translational.per_jaw),
         }),
         rotational: Some(SlipMargin {
-            check: e.rotational,
+            check: (&e.rotational).into(),
             safety_achieved: achieved(e.rotational.per_jaw),
         }),
         twist: e.twist,

@@ -6,7 +6,7 @@
 use std::collections::BTreeMap;
 
 use engine::{CallRecord, Effect, Firing, Inference, NodeBelief, Realisation, WhyNotReason};
-use planner::result::{Margins, Phase, Plan, Status};
+use planner::result::{FingerState, Margins, PadPressure, Phase, Plan, Status, Sweep};
 
 use super::format::{approach_words, cf, deg, dir, mm, mm2, newton, num, percent, point_mm};
 use super::model::{
@@ -486,8 +486,8 @@ fn margin_rows(m: &Margins, min_epsilon: Option<f64>) -> Vec<MarginRow> {
                 mm(c.eccentricity),
                 mm(c.pad_radius),
                 match c.pressure {
-                    mechanics::slip::PadPressure::Uniform => "uniform",
-                    mechanics::slip::PadPressure::Hertz => "Hertz",
+                    PadPressure::Uniform => "uniform",
+                    PadPressure::Hertz => "Hertz",
                 }
             ),
         });
@@ -728,17 +728,17 @@ fn stability_rows(st: &planner::result::Stability, rows: &mut Vec<MarginRow>) {
     });
 }
 
-fn sweep_words(s: &geometry::SweepOutcome) -> String {
+fn sweep_words(s: &Sweep) -> String {
     match s {
-        geometry::SweepOutcome::Clear => "the approach is clear".into(),
-        geometry::SweepOutcome::Hit {
+        Sweep::Clear => "the approach is clear".into(),
+        Sweep::Hit {
             target,
             part,
             distance,
         } => format!(
             "the {:?} meets {} after {}",
             part,
-            planner::result::target_text(target),
+            target.words(),
             mm(*distance)
         )
         .to_lowercase(),
@@ -881,7 +881,6 @@ fn force_angle(plan: &Plan) -> Option<ForceAngle> {
             settles_at,
             ..
         } => {
-            use mechanics::force_angle::{FingerState, Rotation};
             let at0 = alpha.unwrap_or([c.psi / 2.0 + c.offset, -c.psi / 2.0 + c.offset]);
             Some(ForceAngle {
                 psi: c.psi,
@@ -901,12 +900,7 @@ fn force_angle(plan: &Plan) -> Option<ForceAngle> {
                     })
                     .collect(),
                 alpha: at0,
-                motion: match motion {
-                    Rotation::Ccw => "ccw",
-                    Rotation::Cw => "cw",
-                    Rotation::None => "none",
-                }
-                .into(),
+                motion: motion.name().into(),
                 settles_at: *settles_at,
                 summary: summary.clone(),
             })
@@ -1215,7 +1209,7 @@ fn answer(plan: Option<&Plan>, inf: &Inference, runner: Option<&RunnerUp>) -> St
             matches!(
                 ph,
                 Phase::Approach {
-                    sweep: Some(geometry::SweepOutcome::Clear),
+                    sweep: Some(Sweep::Clear),
                     ..
                 }
             )
