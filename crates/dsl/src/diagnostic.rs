@@ -20,7 +20,7 @@ use codespan_reporting::term;
 use serde::Serialize;
 
 use super::ast::Span;
-use super::source::{FileId, SourceMap};
+use super::source::{FileId, InputProblem, MAX_FILE_BYTES, SourceMap};
 
 /// The stable codes, one per kind of finding. `E0xxx` errors, `W0xxx` warnings; the hundreds
 /// group them: 00 input and syntax, 01 names, 02 units and types, 03 values.
@@ -112,6 +112,13 @@ pub mod code {
     pub const EMPTY_FILE: &str = "W0003";
     /// A rule-bound name that nothing uses.
     pub const UNUSED_BINDING: &str = "W0004";
+
+    /// Found while building the knowledge base after it checked clean: what the rule compiler
+    /// cannot lower (a bug: the checker should have reported it), a hand's or material's value
+    /// that is not a constant, a friction coefficient that is not a plain number >= 0.
+    pub const BUILD: &str = "E0900";
+    /// A non-fatal finding of the knowledge-base build: a friction pair given again.
+    pub const BUILD_WARNING: &str = "W0900";
 }
 
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
@@ -241,6 +248,47 @@ pub fn sort(diags: &mut Vec<Diagnostic>) {
 pub fn count(diags: &[Diagnostic]) -> (usize, usize) {
     let errors = diags.iter().filter(|d| d.is_error()).count();
     (errors, diags.len() - errors)
+}
+
+impl InputProblem {
+    /// The diagnostic for this problem in file `file` (whose display text is in the map).
+    pub fn diagnostic(&self, file: FileId, display_text: &str) -> Diagnostic {
+        match *self {
+            InputProblem::Binary { offset } => Diagnostic::error(
+                code::BINARY,
+                format!(
+                    "this is a binary file, not a grasp-language file (NUL byte at byte offset {offset})"
+                ),
+            )
+            .with_file(file),
+            InputProblem::NotUtf8 { offset } => {
+                // The display text is a lossy copy whose prefix up to `offset` is unchanged, so
+                // the replacement character sits exactly at `offset`.
+                let end = display_text[offset.min(display_text.len())..]
+                    .chars()
+                    .next()
+                    .map_or(offset, |c| offset + c.len_utf8());
+                Diagnostic::error(
+                    code::NOT_UTF8,
+                    format!("file is not valid UTF-8 (invalid byte at byte offset {offset})"),
+                )
+                .with_label(Label::primary(
+                    file,
+                    Span::new(offset, end),
+                    "this byte does not start a UTF-8 character",
+                ))
+                .with_note("save the file as UTF-8")
+            }
+            InputProblem::TooLarge { bytes } => Diagnostic::error(
+                code::TOO_LARGE,
+                format!(
+                    "file is too large ({} bytes; the limit is {} bytes)",
+                    bytes, MAX_FILE_BYTES
+                ),
+            )
+            .with_file(file),
+        }
+    }
 }
 
 fn to_codespan(d: &Diagnostic) -> cs::Diagnostic<FileId> {

@@ -19,6 +19,18 @@ pub const MAX_NESTING: usize = 64;
 /// the parser spends on a pathological input (a 5 MB `1+1+1+...`).
 pub const MAX_OPERATORS: usize = 20_000;
 
+/// The keywords of the language (docs/LANGUAGE.md), which cannot be names.
+pub const KEYWORDS: [&str; 31] = [
+    "rule", "when", "then", "end", "taxonomy", "node", "grasp", "object", "task", "hand", "scene",
+    "material", "slots", "friction", "case", "expect", "and", "or", "not", "in", "exists", "where",
+    "true", "false", "suggest", "cf", "rule_out", "derive", "set", "note", "salience",
+];
+
+/// Whether `w` is a keyword.
+pub fn is_keyword(w: &str) -> bool {
+    KEYWORDS.contains(&w)
+}
+
 /// The keywords that start a top-level item.
 pub const ITEM_KEYWORDS: [&str; 10] = [
     "rule", "taxonomy", "object", "task", "hand", "scene", "material", "slots", "friction", "case",

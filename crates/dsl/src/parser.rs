@@ -32,18 +32,6 @@ impl Parsed {
     }
 }
 
-/// The keywords of the language (docs/LANGUAGE.md), which cannot be names.
-pub const KEYWORDS: [&str; 31] = [
-    "rule", "when", "then", "end", "taxonomy", "node", "grasp", "object", "task", "hand", "scene",
-    "material", "slots", "friction", "case", "expect", "and", "or", "not", "in", "exists", "where",
-    "true", "false", "suggest", "cf", "rule_out", "derive", "set", "note", "salience",
-];
-
-/// Whether `w` is a keyword.
-pub fn is_keyword(w: &str) -> bool {
-    KEYWORDS.contains(&w)
-}
-
 /// Skips whitespace and comments from `pos`.
 fn skip_trivia(text: &str, mut pos: usize) -> usize {
     let bytes = text.as_bytes();

@@ -6,9 +6,6 @@ use std::path::Path;
 
 use serde::Serialize;
 
-use super::ast::Span;
-use super::diagnostic::{Diagnostic, Label, code};
-
 /// Names one file in a [`SourceMap`].
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub struct FileId(pub u32);
@@ -231,7 +228,7 @@ pub struct Decoded {
     pub text: Option<String>,
     /// What to show in diagnostics for this file (the text, a lossy version of it, or nothing).
     pub display_text: String,
-    /// Problems with the input itself (`code::NOT_UTF8`, `code::BINARY`, `code::TOO_LARGE`).
+    /// Problems with the input itself (diagnostics E0010 binary, E0011 not UTF-8, E0012 too large).
     pub problem: Option<InputProblem>,
 }
 
@@ -244,47 +241,6 @@ pub enum InputProblem {
     NotUtf8 { offset: usize },
     /// Larger than [`MAX_FILE_BYTES`].
     TooLarge { bytes: usize },
-}
-
-impl InputProblem {
-    /// The diagnostic for this problem in file `file` (whose display text is in the map).
-    pub fn diagnostic(&self, file: FileId, display_text: &str) -> Diagnostic {
-        match *self {
-            InputProblem::Binary { offset } => Diagnostic::error(
-                code::BINARY,
-                format!(
-                    "this is a binary file, not a grasp-language file (NUL byte at byte offset {offset})"
-                ),
-            )
-            .with_file(file),
-            InputProblem::NotUtf8 { offset } => {
-                // The display text is a lossy copy whose prefix up to `offset` is unchanged, so
-                // the replacement character sits exactly at `offset`.
-                let end = display_text[offset.min(display_text.len())..]
-                    .chars()
-                    .next()
-                    .map_or(offset, |c| offset + c.len_utf8());
-                Diagnostic::error(
-                    code::NOT_UTF8,
-                    format!("file is not valid UTF-8 (invalid byte at byte offset {offset})"),
-                )
-                .with_label(Label::primary(
-                    file,
-                    Span::new(offset, end),
-                    "this byte does not start a UTF-8 character",
-                ))
-                .with_note("save the file as UTF-8")
-            }
-            InputProblem::TooLarge { bytes } => Diagnostic::error(
-                code::TOO_LARGE,
-                format!(
-                    "file is too large ({} bytes; the limit is {} bytes)",
-                    bytes, MAX_FILE_BYTES
-                ),
-            )
-            .with_file(file),
-        }
-    }
 }
 
 /// Turns a file's bytes into text, refusing binary, non-UTF-8 and oversized input.

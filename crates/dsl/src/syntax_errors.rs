@@ -221,7 +221,7 @@ pub fn syntax_error(
     {
         let kws = expected_keywords(&positives);
         d = d.with_opt_note(did_you_mean(word, kws.iter().copied()));
-        if words.contains(&"a name") && super::parser::is_keyword(word) {
+        if words.contains(&"a name") && super::lexer::is_keyword(word) {
             d = d.with_note(format!(
                 "`{word}` is a keyword and cannot be used as a name"
             ));

@@ -26,7 +26,14 @@ pub struct RenderOptions {
     pub highlight: Option<NodeId>,
 }
 
-pub(super) fn render(tax: &Taxonomy, format: Format, opts: &RenderOptions) -> String {
+impl Taxonomy {
+    /// Renders the taxonomy (or the subtree under `options.root`).
+    pub fn render(&self, format: Format, options: &RenderOptions) -> String {
+        render(self, format, options)
+    }
+}
+
+fn render(tax: &Taxonomy, format: Format, opts: &RenderOptions) -> String {
     match format {
         Format::Text => text(tax, opts),
         Format::Dot => dot(tax, opts),

@@ -7,7 +7,7 @@ use super::super::format::path as path_text;
 use super::super::source::FileId;
 use super::super::suggest::did_you_mean;
 use super::super::types::{BuiltinSig, Ty};
-use super::CheckEnv;
+use super::input::CheckEnv;
 use super::shapes::shape_signatures;
 use super::symbols::{Symbols, is_entity_word};
 use units::{Dim, UnitError, unit_symbols};

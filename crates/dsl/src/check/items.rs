@@ -9,9 +9,8 @@ use super::super::diagnostic::{Diagnostic, Label, Severity, code};
 use super::super::source::FileKind;
 use super::super::suggest::did_you_mean;
 use super::super::types::Ty;
-use super::CheckEnv;
-use super::CheckInput;
 use super::infer::{Infer, Inferred, Scope, Var, describe, ptext};
+use super::input::{CheckEnv, CheckInput};
 use super::symbols::{Site, Symbols, is_entity_word};
 use units::Dim;
 

@@ -14,7 +14,7 @@ use super::super::ast::*;
 use super::super::diagnostic::{Diagnostic, Label, Severity, code};
 use super::super::source::FileId;
 use super::super::suggest::did_you_mean;
-use super::CheckInput;
+use super::input::CheckInput;
 use super::symbols::{Symbols, TaxonomyInfo};
 
 /// One mapping attribute as written.

@@ -14,6 +14,7 @@
 //! and hand sites, slot schemas) for the layers above.
 
 mod infer;
+mod input;
 mod items;
 mod mapping;
 mod shapes;
@@ -21,48 +22,11 @@ mod slot_types;
 mod symbols;
 
 pub use infer::{compatible, describe, signature_text};
+pub use input::{CheckEnv, CheckInput};
 pub use shapes::shape_signatures;
 pub use symbols::{NodeInfo, Site, SlotInfo, Symbols, TaxonomyInfo};
 
-use super::ast::SourceFile;
 use super::diagnostic::{self, Diagnostic};
-use super::source::{FileId, FileKind};
-use super::types::BuiltinSig;
-
-/// What the checker knows beyond the files: the builtins rules may call.
-#[derive(Clone, Debug, Default)]
-pub struct CheckEnv {
-    /// Signatures of the engine's builtins. Calls are checked against these (and against the
-    /// language's shapes, `box`, `cylinder`, ...).
-    pub builtins: Vec<BuiltinSig>,
-    /// Report calls to functions that are neither builtins nor shapes. Off when no registry is
-    /// available (then unknown calls are accepted and their results are not typed).
-    pub strict_builtins: bool,
-}
-
-impl CheckEnv {
-    /// No registry: calls to unknown functions are not reported.
-    pub fn new() -> CheckEnv {
-        CheckEnv::default()
-    }
-
-    /// A registry's signatures; calls to anything else are reported.
-    pub fn with_builtins(builtins: Vec<BuiltinSig>) -> CheckEnv {
-        CheckEnv {
-            builtins,
-            strict_builtins: true,
-        }
-    }
-}
-
-/// One parsed file to check.
-#[derive(Clone, Copy, Debug)]
-pub struct CheckInput<'a> {
-    pub file: FileId,
-    /// From the file's extension: decides which items are in place.
-    pub kind: FileKind,
-    pub ast: &'a SourceFile,
-}
 
 /// Diagnostics and the resolved declarations.
 #[derive(Clone, Debug, Default)]

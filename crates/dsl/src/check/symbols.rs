@@ -11,7 +11,7 @@ use super::super::diagnostic::{Diagnostic, Label, Severity, code};
 use super::super::source::{FileId, FileKind};
 use super::super::suggest::did_you_mean;
 use super::super::types::Ty;
-use super::CheckInput;
+use super::input::CheckInput;
 use super::slot_types::slot_type;
 
 /// Where something was declared.
