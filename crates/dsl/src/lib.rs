@@ -22,6 +22,6 @@ mod syntax_errors;
 pub mod types;
 pub mod workspace;
 
-pub use builder::MAX_EXPR_DEPTH;
+pub use builder::expr::MAX_EXPR_DEPTH;
 pub use format::{format_file, format_source};
 pub use parser::{Parsed, parse};
