@@ -37,14 +37,13 @@ use super::contact::{
     Contact, ContactModel, PlanarContact, contact_frame, planar_frame, torsion_coefficient,
 };
 use super::error::MechanicsError;
-use super::quality::{
-    MAX_EDGES, PlanarQualityParams, QualityParams, QualityReport, SolverInfo, analyse,
-};
+use super::quality::{QualityReport, SolverInfo, analyse};
 use super::regrasp::{PlanarWrench, ThirdFinger, third_finger};
 use super::robust::{RobustParams, RobustReport, robust_quality, robust_quality_planar};
 use super::volume::{VolumeReport, volume_l1};
 use super::wrench::{
-    check_params, check_planar_params, planar_wrenches_from_frames, wrenches_from_frames,
+    MAX_EDGES, PlanarQualityParams, QualityParams, check_params, check_planar_params,
+    planar_wrenches_from_frames, wrenches_from_frames,
 };
 
 /// An input error, with the path of the offending value.

@@ -54,4 +54,5 @@ pub mod wrench;
 
 pub use contact::{Contact, ContactModel, PlanarContact};
 pub use error::MechanicsError;
-pub use quality::{PlanarQualityParams, QualityParams, QualityReport, quality, quality_planar};
+pub use quality::{QualityReport, quality, quality_planar};
+pub use wrench::{PlanarQualityParams, QualityParams};

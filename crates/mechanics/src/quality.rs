@@ -17,72 +17,18 @@
 //! Values depend on the cone edges (their number and orientation), the torque scale and the
 //! reference point: reports carry those conventions.
 
-use nalgebra::{Point2, Point3, SVector};
+use nalgebra::SVector;
 use serde::Serialize;
 
-use super::contact::ContactModel;
 use super::epa::{EpaOutcome, EpaSettings, Goal, expand};
 use super::error::MechanicsError;
 use super::linalg::{canonical_sign, rank, weakest_direction};
 use super::minnorm::min_norm_point;
 use super::support::{ConvexHullSupport, MinkowskiSupport};
-use super::wrench::{WrenchSet, planar_wrenches, primitive_wrenches};
+use super::wrench::{
+    PlanarQualityParams, QualityParams, WrenchSet, planar_wrenches, primitive_wrenches,
+};
 use super::{Contact, PlanarContact};
-
-/// The most cone edges a contact may have.
-pub const MAX_EDGES: usize = 256;
-
-/// Conventions of a 3-D grasp's wrenches.
-#[derive(Clone, Debug, PartialEq)]
-pub struct QualityParams {
-    /// Coulomb friction coefficient (>= 0).
-    pub mu: f64,
-    /// Edges of each linearised cone, 3..=[`MAX_EDGES`].
-    pub edges: usize,
-    /// `lambda` in `w = [f; lambda (p - c) x f]`, in 1/length (> 0).
-    pub torque_scale: f64,
-    /// The reference point `c` of the torques (usually the centre of mass).
-    pub center: Point3<f64>,
-    /// Contact model.
-    pub model: ContactModel,
-    /// Contact patch radius (length) for soft contacts.
-    pub patch_radius: Option<f64>,
-}
-
-impl Default for QualityParams {
-    /// Dex-Net's defaults: `mu = 0.5`, 8 edges, `lambda = 1`, torques about the origin, hard.
-    fn default() -> Self {
-        QualityParams {
-            mu: 0.5,
-            edges: 8,
-            torque_scale: 1.0,
-            center: Point3::origin(),
-            model: ContactModel::Hard,
-            patch_radius: None,
-        }
-    }
-}
-
-/// Conventions of a planar grasp's wrenches (cones are exact: two edges `n +- mu t`).
-#[derive(Clone, Debug, PartialEq)]
-pub struct PlanarQualityParams {
-    pub mu: f64,
-    pub torque_scale: f64,
-    pub center: Point2<f64>,
-    /// `Hard` or `Frictionless` (soft contacts are spatial only).
-    pub model: ContactModel,
-}
-
-impl Default for PlanarQualityParams {
-    fn default() -> Self {
-        PlanarQualityParams {
-            mu: 0.5,
-            torque_scale: 1.0,
-            center: Point2::origin(),
-            model: ContactModel::Hard,
-        }
-    }
-}
 
 /// How the solvers ended.
 #[derive(Clone, Debug, PartialEq, Serialize)]

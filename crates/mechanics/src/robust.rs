@@ -31,7 +31,8 @@ use serde::Serialize;
 
 use super::contact::contact_frame;
 use super::error::MechanicsError;
-use super::quality::{Norm, PlanarQualityParams, QualityParams, epsilon, is_force_closure};
+use super::quality::{Norm, epsilon, is_force_closure};
+use super::wrench::{PlanarQualityParams, QualityParams};
 use super::wrench::{WrenchSet, planar_wrenches, primitive_wrenches};
 use super::{Contact, PlanarContact};
 

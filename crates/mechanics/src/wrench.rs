@@ -6,7 +6,7 @@
 //! `(fx, fy, fz, tx, ty, tz)`, planar grasps in the 3-D space `(fx, fy, tz)`: the solvers are
 //! generic over the dimension `D`, so planar closed forms are checked as planar problems.
 
-use nalgebra::{SVector, Vector2, Vector3};
+use nalgebra::{Point2, Point3, SVector, Vector2, Vector3};
 
 use super::cone::{cone_edges, planar_cone_edges};
 use super::contact::{
@@ -14,8 +14,62 @@ use super::contact::{
     torsion_coefficient,
 };
 use super::error::MechanicsError;
-use super::quality::{PlanarQualityParams, QualityParams};
 use super::{Contact, PlanarContact};
+
+/// The most cone edges a contact may have.
+pub const MAX_EDGES: usize = 256;
+
+/// Conventions of a 3-D grasp's wrenches.
+#[derive(Clone, Debug, PartialEq)]
+pub struct QualityParams {
+    /// Coulomb friction coefficient (>= 0).
+    pub mu: f64,
+    /// Edges of each linearised cone, 3..=[`MAX_EDGES`].
+    pub edges: usize,
+    /// `lambda` in `w = [f; lambda (p - c) x f]`, in 1/length (> 0).
+    pub torque_scale: f64,
+    /// The reference point `c` of the torques (usually the centre of mass).
+    pub center: Point3<f64>,
+    /// Contact model.
+    pub model: ContactModel,
+    /// Contact patch radius (length) for soft contacts.
+    pub patch_radius: Option<f64>,
+}
+
+impl Default for QualityParams {
+    /// Dex-Net's defaults: `mu = 0.5`, 8 edges, `lambda = 1`, torques about the origin, hard.
+    fn default() -> Self {
+        QualityParams {
+            mu: 0.5,
+            edges: 8,
+            torque_scale: 1.0,
+            center: Point3::origin(),
+            model: ContactModel::Hard,
+            patch_radius: None,
+        }
+    }
+}
+
+/// Conventions of a planar grasp's wrenches (cones are exact: two edges `n +- mu t`).
+#[derive(Clone, Debug, PartialEq)]
+pub struct PlanarQualityParams {
+    pub mu: f64,
+    pub torque_scale: f64,
+    pub center: Point2<f64>,
+    /// `Hard` or `Frictionless` (soft contacts are spatial only).
+    pub model: ContactModel,
+}
+
+impl Default for PlanarQualityParams {
+    fn default() -> Self {
+        PlanarQualityParams {
+            mu: 0.5,
+            torque_scale: 1.0,
+            center: Point2::origin(),
+            model: ContactModel::Hard,
+        }
+    }
+}
 
 /// The primitive wrenches of a grasp, grouped by contact.
 #[derive(Clone, Debug, PartialEq)]
@@ -122,14 +176,10 @@ pub(crate) fn check_params(params: &QualityParams) -> Result<(), MechanicsError>
             "coordinates must be finite numbers",
         ));
     }
-    if !(3..=super::quality::MAX_EDGES).contains(&params.edges) {
+    if !(3..=MAX_EDGES).contains(&params.edges) {
         return Err(MechanicsError::parameter(
             "edges",
-            format!(
-                "must be between 3 and {}, got {}",
-                super::quality::MAX_EDGES,
-                params.edges
-            ),
+            format!("must be between 3 and {}, got {}", MAX_EDGES, params.edges),
         ));
     }
     match (params.model, params.patch_radius) {
