@@ -1,4 +1,5 @@
-//! Approach directions (the seed's step 1.2): a finite, deterministic set of unit vectors
+//! Approach directions (step 1.2 of Bhola Thapa, "Automatic Grasping
+//! Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid Object"): a finite, deterministic set of unit vectors
 //! perpendicular to a closing direction.
 
 use nalgebra::Vector3;

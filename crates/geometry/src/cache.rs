@@ -2,74 +2,73 @@
 //! builtin and the grip planner ask the same face-pair search of the same object, and on a 16k
 //! triangle mesh it is the costliest step of both.
 //!
-//! An answer is keyed by the exact bits of every parameter of the query, so a hit returns what
-//! computing again would. A clone of the model (and so a moved model, which is a changed clone)
-//! starts empty.
+//! An answer is keyed by its type (the query kind) and the exact bits of every parameter of the
+//! query, so a hit returns what computing again would. A clone of the model (and so a moved
+//! model, which is a changed clone) starts empty. The cache knows no query: each query's module
+//! makes its key and stores its own answer type, so the model that holds the cache depends on
+//! no query module.
 
+use std::any::{Any, TypeId};
 use std::sync::{Arc, Mutex};
-
-use super::facets::Facet;
-use super::pairs::{FacePairParams, FacePairSearch};
 
 /// Answers kept per query kind; a session that asks with ever new parameters (a REPL changing
 /// the hand) keeps only the most recent.
 const KEPT: usize = 8;
 
-/// The parameters of a gripper face-pair search, as bits.
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) struct PairsKey([u64; 8]);
+/// A query's parameters, as the bits of each `f64`.
+#[derive(Clone, Debug, PartialEq, Eq)]
+pub(crate) struct QueryKey(Vec<u64>);
 
-impl PairsKey {
-    pub(crate) fn new(angle_tolerance: f64, pad: [f64; 2], p: &FacePairParams) -> PairsKey {
-        PairsKey(
-            [
-                angle_tolerance,
-                pad[0],
-                pad[1],
-                p.max_angle,
-                p.min_width,
-                p.max_width,
-                p.min_overlap_area,
-                p.min_facet_area,
-            ]
-            .map(f64::to_bits),
-        )
+impl QueryKey {
+    /// The key of a query with these parameters.
+    pub(crate) fn of(parameters: &[f64]) -> QueryKey {
+        QueryKey(parameters.iter().map(|p| p.to_bits()).collect())
     }
 }
 
-/// The facets and the face-pair search of one query.
-pub(crate) type PairsAnswer = Arc<(Vec<Facet>, FacePairSearch)>;
+/// One kept answer.
+struct Kept {
+    kind: TypeId,
+    key: QueryKey,
+    answer: Arc<dyn Any + Send + Sync>,
+}
 
 /// The kept answers of one model.
 #[derive(Default)]
 pub(crate) struct QueryCache {
-    gripper_pairs: Mutex<Vec<(PairsKey, PairsAnswer)>>,
+    kept: Mutex<Vec<Kept>>,
 }
 
 impl QueryCache {
-    /// The kept answer for `key`, if any.
-    pub(crate) fn gripper_pairs(&self, key: &PairsKey) -> Option<PairsAnswer> {
+    /// The kept answer of type `T` for `key`, if any.
+    pub(crate) fn get<T: Any + Send + Sync>(&self, key: &QueryKey) -> Option<Arc<T>> {
         // A poisoned lock only means a panic elsewhere: answer "not kept" and compute.
-        let kept = self.gripper_pairs.lock().ok()?;
-        kept.iter().find(|(k, _)| k == key).map(|(_, a)| a.clone())
+        let kept = self.kept.lock().ok()?;
+        let kind = TypeId::of::<T>();
+        let hit = kept.iter().find(|k| k.kind == kind && k.key == *key)?;
+        hit.answer.clone().downcast::<T>().ok()
     }
 
-    /// Keeps `answer` for `key`, dropping the oldest beyond [`KEPT`].
-    pub(crate) fn keep_gripper_pairs(&self, key: PairsKey, answer: PairsAnswer) {
-        if let Ok(mut kept) = self.gripper_pairs.lock() {
-            if kept.iter().any(|(k, _)| *k == key) {
-                return;
-            }
-            if kept.len() >= KEPT {
-                kept.remove(0);
-            }
-            kept.push((key, answer));
+    /// Keeps `answer` for `key`, dropping the oldest answer of its kind beyond [`KEPT`].
+    pub(crate) fn keep<T: Any + Send + Sync>(&self, key: QueryKey, answer: Arc<T>) {
+        let Ok(mut kept) = self.kept.lock() else {
+            return;
+        };
+        let kind = TypeId::of::<T>();
+        if kept.iter().any(|k| k.kind == kind && k.key == key) {
+            return;
         }
+        if kept.iter().filter(|k| k.kind == kind).count() >= KEPT
+            && let Some(oldest) = kept.iter().position(|k| k.kind == kind)
+        {
+            kept.remove(oldest);
+        }
+        kept.push(Kept { kind, key, answer });
     }
 
     /// How many answers are kept.
     pub(crate) fn len(&self) -> usize {
-        self.gripper_pairs.lock().map_or(0, |k| k.len())
+        self.kept.lock().map_or(0, |k| k.len())
     }
 }
 
@@ -87,77 +86,37 @@ impl std::fmt::Debug for QueryCache {
 
 #[cfg(test)]
 mod tests {
-    use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+    use super::*;
 
-    use crate::{FacePairParams, MassSpec, ObjectModel, Primitive, gripper_face_pairs};
-
-    fn model() -> ObjectModel {
-        let p = Primitive::Box {
-            size: [0.06, 0.08, 0.15],
-        };
-        ObjectModel::from_primitive(p, MassSpec::Mass(0.4)).unwrap()
+    #[test]
+    fn answers_are_kept_by_kind_and_key() {
+        let cache = QueryCache::default();
+        let key = QueryKey::of(&[0.5, -0.0]);
+        cache.keep(key.clone(), Arc::new(7u32));
+        assert_eq!(cache.get::<u32>(&key).as_deref(), Some(&7));
+        // Another kind under the same key, and the same kind under another key, are misses.
+        assert_eq!(cache.get::<u64>(&key), None);
+        assert_eq!(cache.get::<u32>(&QueryKey::of(&[0.5, 0.0])), None);
+        // Keeping again under a kept key keeps the first answer.
+        cache.keep(key.clone(), Arc::new(8u32));
+        assert_eq!(cache.get::<u32>(&key).as_deref(), Some(&7));
+        assert_eq!(cache.len(), 1);
+        assert_eq!(cache.clone().len(), 0);
     }
 
     #[test]
-    fn a_kept_answer_is_the_computed_one() {
-        let m = model();
-        let params = FacePairParams::for_gripper(0.085, 0.8);
-        let first = gripper_face_pairs(&m, 0.01, [0.02, 0.02], &params).unwrap();
-        assert_eq!(m.kept_answers(), 1);
-        assert!(!first.1.pairs.is_empty());
-        let again = gripper_face_pairs(&m, 0.01, [0.02, 0.02], &params).unwrap();
-        assert_eq!(m.kept_answers(), 1);
-        assert_eq!(again, first);
-        // A clone keeps nothing and computes the same.
-        let fresh = m.clone();
-        assert_eq!(fresh.kept_answers(), 0);
-        assert_eq!(
-            gripper_face_pairs(&fresh, 0.01, [0.02, 0.02], &params).unwrap(),
-            first
-        );
-    }
-
-    #[test]
-    fn other_parameters_are_other_answers() {
-        let m = model();
-        let wide = FacePairParams::for_gripper(0.085, 0.8);
-        let narrow = FacePairParams::for_gripper(0.07, 0.8);
-        let a = gripper_face_pairs(&m, 0.01, [0.02, 0.02], &wide).unwrap();
-        let b = gripper_face_pairs(&m, 0.01, [0.02, 0.02], &narrow).unwrap();
-        let c = gripper_face_pairs(&m, 0.01, [0.03, 0.02], &narrow).unwrap();
-        assert_eq!(m.kept_answers(), 3);
-        // The 80 mm pair fits 85 mm but not 70 mm.
-        assert!(a.1.pairs.len() > b.1.pairs.len());
-        assert_eq!(
-            b,
-            gripper_face_pairs(&m.clone(), 0.01, [0.02, 0.02], &narrow).unwrap()
-        );
-        assert_eq!(
-            c,
-            gripper_face_pairs(&m.clone(), 0.01, [0.03, 0.02], &narrow).unwrap()
-        );
-    }
-
-    #[test]
-    fn a_moved_model_does_not_reuse_the_answer() {
-        let m = model();
-        let params = FacePairParams::for_gripper(0.085, 0.8);
-        let here = gripper_face_pairs(&m, 0.01, [0.02, 0.02], &params).unwrap();
-        let moved = m.transformed(&Isometry3::from_parts(
-            Translation3::new(0.1, 0.0, 0.0),
-            UnitQuaternion::from_euler_angles(0.0, 0.0, 0.3),
-        ));
-        let there = gripper_face_pairs(&moved, 0.01, [0.02, 0.02], &params).unwrap();
-        assert_ne!(here.0[0].centroid, there.0[0].centroid);
-    }
-
-    #[test]
-    fn only_the_most_recent_answers_are_kept() {
-        let m = model();
-        for k in 0..(super::KEPT + 3) {
-            let params = FacePairParams::for_gripper(0.085 + 0.001 * k as f64, 0.8);
-            gripper_face_pairs(&m, 0.01, [0.02, 0.02], &params).unwrap();
+    fn each_kind_keeps_its_most_recent_answers() {
+        let cache = QueryCache::default();
+        cache.keep(QueryKey::of(&[-1.0]), Arc::new("other kind"));
+        for k in 0..(KEPT + 3) {
+            cache.keep(QueryKey::of(&[k as f64]), Arc::new(k));
         }
-        assert_eq!(m.kept_answers(), super::KEPT);
+        assert_eq!(cache.len(), KEPT + 1);
+        assert_eq!(cache.get::<usize>(&QueryKey::of(&[2.0])), None);
+        assert_eq!(
+            cache.get::<usize>(&QueryKey::of(&[3.0])).as_deref(),
+            Some(&3)
+        );
+        assert!(cache.get::<&str>(&QueryKey::of(&[-1.0])).is_some());
     }
 }

@@ -6,8 +6,6 @@ use std::path::PathBuf;
 
 use serde::Serialize;
 
-use super::ply::PlyError;
-
 /// A problem that makes a mesh unusable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MeshError {
@@ -30,6 +28,102 @@ pub enum MeshError {
         "all {triangles} triangles are degenerate (zero area after merging duplicate vertices)"
     )]
     AllDegenerate { triangles: usize },
+}
+
+/// Why a PLY file cannot be read.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum PlyError {
+    /// The first line is not `ply`.
+    #[error("the first line is not `ply`")]
+    NotPly,
+    /// The header never reaches its `end_header` line.
+    #[error("the header has no `end_header` line")]
+    NoEndHeader,
+    /// A header line is not valid UTF-8 text.
+    #[error("header line {line} is not text")]
+    HeaderNotText {
+        /// The line, numbered from 1.
+        line: usize,
+    },
+    /// The `format` line is missing, repeated or names an unknown encoding.
+    #[error(
+        "header line {line}: expected `format ascii 1.0`, `format binary_little_endian 1.0` or `format binary_big_endian 1.0` once, before `end_header`"
+    )]
+    Format {
+        /// The line, numbered from 1.
+        line: usize,
+    },
+    /// A header line does not have the shape its keyword demands.
+    #[error("header line {line}: expected {expected}")]
+    HeaderLine {
+        /// The line, numbered from 1.
+        line: usize,
+        /// The shape the line should have.
+        expected: &'static str,
+    },
+    /// A property names a type PLY does not define.
+    #[error(
+        "header line {line}: unknown property type (expected char, uchar, short, ushort, int, uint, float, double or int8 ... float64)"
+    )]
+    UnknownType {
+        /// The line, numbered from 1.
+        line: usize,
+    },
+    /// A list's length is declared with a floating-point type.
+    #[error("header line {line}: a list's length must have an integer type")]
+    FloatListLength {
+        /// The line, numbered from 1.
+        line: usize,
+    },
+    /// A property line before any element line.
+    #[error("header line {line}: a property before any `element` line")]
+    PropertyOutsideElement {
+        /// The line, numbered from 1.
+        line: usize,
+    },
+    /// The vertex element lacks a coordinate, or declares it as a list.
+    #[error("the vertex element has no numeric `{axis}` property")]
+    MissingCoordinate {
+        /// `x`, `y` or `z`.
+        axis: char,
+    },
+    /// The face element has no integer list of vertex indices.
+    #[error("the face element has no `vertex_indices` list of integers")]
+    MissingIndices,
+    /// The data ends before every declared element is read.
+    #[error("the data ends inside {element} {index} (the header declares {count})")]
+    Truncated {
+        /// The element's name.
+        element: String,
+        /// The element's index, from 0.
+        index: usize,
+        /// How many the header declares.
+        count: usize,
+    },
+    /// An ASCII value is not a number of its declared type.
+    #[error("{element} {index}: a value is not a number of its declared type")]
+    BadNumber {
+        /// The element's name.
+        element: String,
+        /// The element's index, from 0.
+        index: usize,
+    },
+    /// A list declares a negative length.
+    #[error("{element} {index}: a list has a negative length")]
+    NegativeLength {
+        /// The element's name.
+        element: String,
+        /// The element's index, from 0.
+        index: usize,
+    },
+    /// A face refers to a vertex by a negative index or one beyond 32 bits.
+    #[error("face {face} has a negative or huge index {index}")]
+    BadIndex {
+        /// The face, from 0.
+        face: usize,
+        /// The index as read.
+        index: i64,
+    },
 }
 
 /// Why the bytes of a mesh file do not parse as its format: the format's loader's error.

@@ -1,5 +1,6 @@
 //! The parallel-jaw gripper as boxes, placed by a grip pose (g, v_a, v_o, opening), and its
-//! interference with the object (the seed's step 1.3).
+//! interference with the object (step 1.3 of Bhola Thapa, "Automatic Grasping
+//! Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid Object").
 //!
 //! Gripper frame: origin at the grip point g (the middle between the pads), x along the closing
 //! direction v_o, z along the approach direction v_a (from the palm towards the fingertips),

@@ -7,6 +7,7 @@ use std::path::Path;
 use nalgebra::Point3;
 
 use super::error::{GeometryError, MeshError, ParseError};
+use super::mesh::RawMesh;
 
 /// The mesh formats understood, chosen by file extension (case-insensitive).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -43,9 +44,6 @@ impl MeshFormat {
         }
     }
 }
-
-/// Raw vertices and triangles as read from a file, before validation.
-pub type RawMesh = (Vec<Point3<f64>>, Vec<[u32; 3]>);
 
 /// Reads a mesh file into raw vertices (file units) and triangles.
 pub fn read_mesh_file(path: &Path) -> Result<RawMesh, GeometryError> {

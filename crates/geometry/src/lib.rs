@@ -43,7 +43,7 @@ pub mod triples;
 pub use antipodal::{AntipodalPair, AntipodalParams, antipodal_pairs, antipodal_through};
 pub use approach::{approach_directions, approach_directions_every};
 pub use classify::{ClassScore, Classification, ShapeClass};
-pub use error::{GeometryError, GeometryWarning, MeshError, ParseError};
+pub use error::{GeometryError, GeometryWarning, MeshError, ParseError, PlyError};
 pub use facets::{
     Facet, FacetParams, SCAN_NOISE_ANGLE, SCAN_PLANE_SHARE, SCAN_ROUGH_SHARE, facets,
     facets_min_area, facets_with, rough_share,
@@ -55,7 +55,7 @@ pub use gripper::{
 };
 pub use io::MeshFormat;
 pub use mass::{MassProperties, MassSource, MassSpec};
-pub use mesh::{Mesh, MeshReport};
+pub use mesh::{Mesh, MeshReport, RawMesh};
 pub use model::{ModelSource, ObjectFacts, ObjectModel};
 pub use pairs::{
     FacePair, FacePairParams, FacePairSearch, GripPoint, MAX_PAIR_FACETS, PadContact, PairCensus,

@@ -25,6 +25,10 @@ pub const DEGENERATE_AREA: f64 = 1e-14;
 /// Marks "no neighbour" in [`Mesh::adjacency`].
 pub const NO_NEIGHBOUR: u32 = u32::MAX;
 
+/// Raw vertices (file units) and triangles as read from a file, before [`Mesh::new`] validates
+/// them.
+pub type RawMesh = (Vec<Point3<f64>>, Vec<[u32; 3]>);
+
 /// Topology and repair counts found while building a mesh.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct MeshReport {
@@ -646,6 +650,41 @@ mod tests {
         assert_eq!(m.triangles()[0], [0, 2, 1]);
     }
 
+    /// A closed prism of `n` sides (radius 15 mm, 100 mm long), wound outward: side strips and
+    /// two fan caps.
+    fn prism(n: u32) -> (Vec<Point3<f64>>, Vec<[u32; 3]>) {
+        let mut v = Vec::new();
+        for z in [0.0, 0.1] {
+            for i in 0..n {
+                let a = std::f64::consts::TAU * f64::from(i) / f64::from(n);
+                v.push(Point3::new(0.015 * a.cos(), 0.015 * a.sin(), z));
+            }
+        }
+        let mut t = Vec::new();
+        for i in 0..n {
+            let j = (i + 1) % n;
+            t.push([i, j, n + j]);
+            t.push([i, n + j, n + i]);
+        }
+        for i in 1..n - 1 {
+            t.push([0, i + 1, i]);
+            t.push([n, n + i, n + i + 1]);
+        }
+        (v, t)
+    }
+
+    #[test]
+    fn the_test_prism_is_closed_and_outward() {
+        let (v, t) = prism(32);
+        let m = Mesh::new(v, t).unwrap();
+        let r = m.report();
+        assert!(r.watertight && r.winding_consistent, "{r:?}");
+        assert_eq!(
+            (r.winding_flipped, r.inverted_bodies_flipped, r.bodies),
+            (0, 0, 1)
+        );
+    }
+
     /// The neighbour slots kept through orientation are those a fresh build gives.
     fn slots_match_a_fresh_build(m: &Mesh) {
         assert_eq!(m.adjacency(), Topology::build(m.triangles()).adjacency);
@@ -662,13 +701,9 @@ mod tests {
         let m = Mesh::new(v, inside_out).unwrap();
         assert_eq!(m.report().inverted_bodies_flipped, 1);
         slots_match_a_fresh_build(&m);
-        // A tessellated cylinder with every third triangle flipped, and an open, non-manifold
-        // and two-body mesh.
-        let p = crate::Primitive::Cylinder {
-            radius: 0.015,
-            length: 0.1,
-        };
-        let (v, t) = p.tessellate();
+        // A 32-sided prism with every third triangle flipped, and an open, non-manifold and
+        // two-body mesh.
+        let (v, t) = prism(32);
         let t: Vec<_> = t
             .into_iter()
             .enumerate()

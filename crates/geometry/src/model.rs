@@ -17,7 +17,6 @@ use super::frame::{BoxFacts, OrientedBox, box_along, principal_box};
 use super::io::read_mesh_file;
 use super::mass::{MassProperties, MassSource, MassSpec, mesh_mass_properties};
 use super::mesh::Mesh;
-use super::pairs::{FacePair, FacePairParams, face_pairs};
 use super::primitive::Primitive;
 use super::resting::{RestingPose, resting_poses};
 use super::sampling::surface_samples;
@@ -342,17 +341,6 @@ impl ObjectModel {
                 FacetParams::for_mesh(&self.mesh, angle_tolerance, min_area)
             }
         }
-    }
-
-    /// Facets (`facet_tolerance` rad) and the face pairs among them; the pairs index the facets.
-    pub fn face_pairs(
-        &self,
-        facet_tolerance: f64,
-        params: &FacePairParams,
-    ) -> Result<(Vec<Facet>, Vec<FacePair>), GeometryError> {
-        let f = self.facets(facet_tolerance);
-        let p = face_pairs(&f, params)?;
-        Ok((f, p))
     }
 
     /// The plain facts about this object.

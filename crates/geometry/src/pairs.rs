@@ -18,7 +18,7 @@ use nalgebra::{Point3, Vector3};
 
 use std::sync::Arc;
 
-use super::cache::PairsKey;
+use super::cache::QueryKey;
 use super::convert::orthonormal_basis;
 use super::error::GeometryError;
 use super::facets::{Facet, facets_with};
@@ -61,14 +61,44 @@ pub fn gripper_face_pairs(
     params: &FacePairParams,
 ) -> Result<(Vec<Facet>, FacePairSearch), GeometryError> {
     // The builtin and the planner ask this of the same model: the second asks for free.
-    let key = PairsKey::new(angle_tolerance, pad, params);
-    if let Some(kept) = model.queries().gripper_pairs(&key) {
-        return Ok((*kept).clone());
+    let key = QueryKey::of(&[
+        angle_tolerance,
+        pad[0],
+        pad[1],
+        params.max_angle,
+        params.min_width,
+        params.max_width,
+        params.min_overlap_area,
+        params.min_facet_area,
+    ]);
+    if let Some(kept) = model.queries().get::<GripperPairs>(&key) {
+        return Ok(kept.0.clone());
     }
-    let answer = search_gripper_pairs(model, angle_tolerance, pad, params)?;
-    let answer = Arc::new(answer);
-    model.queries().keep_gripper_pairs(key, answer.clone());
-    Ok(Arc::unwrap_or_clone(answer))
+    let answer = Arc::new(GripperPairs(search_gripper_pairs(
+        model,
+        angle_tolerance,
+        pad,
+        params,
+    )?));
+    model.queries().keep(key, answer.clone());
+    Ok(Arc::unwrap_or_clone(answer).0)
+}
+
+/// The kept answer of [`gripper_face_pairs`]: the facets and the face-pair search among them.
+#[derive(Clone)]
+struct GripperPairs((Vec<Facet>, FacePairSearch));
+
+impl ObjectModel {
+    /// Facets (`facet_tolerance` rad) and the face pairs among them; the pairs index the facets.
+    pub fn face_pairs(
+        &self,
+        facet_tolerance: f64,
+        params: &FacePairParams,
+    ) -> Result<(Vec<Facet>, Vec<FacePair>), GeometryError> {
+        let f = self.facets(facet_tolerance);
+        let p = face_pairs(&f, params)?;
+        Ok((f, p))
+    }
 }
 
 fn search_gripper_pairs(
@@ -746,4 +776,81 @@ fn ring_area(ring: &[(f64, f64)]) -> f64 {
         s += a.0 * b.1 - b.0 * a.1;
     }
     0.5 * s
+}
+
+#[cfg(test)]
+mod kept_answers {
+    use nalgebra::{Isometry3, Translation3, UnitQuaternion};
+
+    use crate::{FacePairParams, MassSpec, ObjectModel, Primitive, gripper_face_pairs};
+
+    fn model() -> ObjectModel {
+        let p = Primitive::Box {
+            size: [0.06, 0.08, 0.15],
+        };
+        ObjectModel::from_primitive(p, MassSpec::Mass(0.4)).unwrap()
+    }
+
+    #[test]
+    fn a_kept_answer_is_the_computed_one() {
+        let m = model();
+        let params = FacePairParams::for_gripper(0.085, 0.8);
+        let first = gripper_face_pairs(&m, 0.01, [0.02, 0.02], &params).unwrap();
+        assert_eq!(m.kept_answers(), 1);
+        assert!(!first.1.pairs.is_empty());
+        let again = gripper_face_pairs(&m, 0.01, [0.02, 0.02], &params).unwrap();
+        assert_eq!(m.kept_answers(), 1);
+        assert_eq!(again, first);
+        // A clone keeps nothing and computes the same.
+        let fresh = m.clone();
+        assert_eq!(fresh.kept_answers(), 0);
+        assert_eq!(
+            gripper_face_pairs(&fresh, 0.01, [0.02, 0.02], &params).unwrap(),
+            first
+        );
+    }
+
+    #[test]
+    fn other_parameters_are_other_answers() {
+        let m = model();
+        let wide = FacePairParams::for_gripper(0.085, 0.8);
+        let narrow = FacePairParams::for_gripper(0.07, 0.8);
+        let a = gripper_face_pairs(&m, 0.01, [0.02, 0.02], &wide).unwrap();
+        let b = gripper_face_pairs(&m, 0.01, [0.02, 0.02], &narrow).unwrap();
+        let c = gripper_face_pairs(&m, 0.01, [0.03, 0.02], &narrow).unwrap();
+        assert_eq!(m.kept_answers(), 3);
+        // The 80 mm pair fits 85 mm but not 70 mm.
+        assert!(a.1.pairs.len() > b.1.pairs.len());
+        assert_eq!(
+            b,
+            gripper_face_pairs(&m.clone(), 0.01, [0.02, 0.02], &narrow).unwrap()
+        );
+        assert_eq!(
+            c,
+            gripper_face_pairs(&m.clone(), 0.01, [0.03, 0.02], &narrow).unwrap()
+        );
+    }
+
+    #[test]
+    fn a_moved_model_does_not_reuse_the_answer() {
+        let m = model();
+        let params = FacePairParams::for_gripper(0.085, 0.8);
+        let here = gripper_face_pairs(&m, 0.01, [0.02, 0.02], &params).unwrap();
+        let moved = m.transformed(&Isometry3::from_parts(
+            Translation3::new(0.1, 0.0, 0.0),
+            UnitQuaternion::from_euler_angles(0.0, 0.0, 0.3),
+        ));
+        let there = gripper_face_pairs(&moved, 0.01, [0.02, 0.02], &params).unwrap();
+        assert_ne!(here.0[0].centroid, there.0[0].centroid);
+    }
+
+    #[test]
+    fn only_the_most_recent_answers_are_kept() {
+        let m = model();
+        for k in 0..(8 + 3) {
+            let params = FacePairParams::for_gripper(0.085 + 0.001 * k as f64, 0.8);
+            gripper_face_pairs(&m, 0.01, [0.02, 0.02], &params).unwrap();
+        }
+        assert_eq!(m.kept_answers(), 8);
+    }
 }

@@ -1,4 +1,5 @@
-//! The scene around the object and the approach sweep (the seed's step 3): the gripper moved from
+//! The scene around the object and the approach sweep (step 3 of Bhola Thapa, "Automatic Grasping
+//! Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid Object"): the gripper moved from
 //! a standoff along -v_a to the grip pose, with parry shape casts against the support plane, the
 //! obstacles and the object itself.
 
