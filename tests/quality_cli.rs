@@ -2,11 +2,13 @@
 //! lists, the exit-code contract, error messages that name the contact and field, `--help`, and
 //! byte-for-byte determinism.
 
-use std::io::Write;
 use std::path::PathBuf;
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
 use serde_json::Value;
+
+#[path = "support/cli.rs"]
+mod cli;
 
 fn data(name: &str) -> PathBuf {
     PathBuf::from(env!("CARGO_MANIFEST_DIR"))
@@ -15,24 +17,13 @@ fn data(name: &str) -> PathBuf {
 }
 
 fn run(args: &[&str], stdin: Option<&str>) -> Output {
-    let mut cmd = Command::new(env!("CARGO_BIN_EXE_prehensile"));
-    cmd.arg("quality").args(args);
-    cmd.stdin(if stdin.is_some() {
-        Stdio::piped()
-    } else {
-        Stdio::null()
-    });
-    cmd.stdout(Stdio::piped()).stderr(Stdio::piped());
-    let mut child = cmd.spawn().expect("the binary runs");
-    if let Some(text) = stdin {
-        child
-            .stdin
-            .take()
-            .expect("piped stdin")
-            .write_all(text.as_bytes())
-            .expect("stdin written");
+    let args = [&["quality"], args].concat();
+    // The input is written even when the binary refuses its options before reading it: a
+    // broken pipe then is the test's business, not a failure (cli::run_with_input ignores it).
+    match stdin {
+        Some(text) => cli::run_with_input(&args, text),
+        None => cli::run(&args),
     }
-    child.wait_with_output().expect("the binary finishes")
 }
 
 fn stdout(o: &Output) -> String {
@@ -224,10 +215,7 @@ fn bad_input_is_rejected_with_the_contact_and_field() {
 
 #[test]
 fn help_documents_the_format() {
-    let o = Command::new(env!("CARGO_BIN_EXE_prehensile"))
-        .args(["quality", "--help"])
-        .output()
-        .unwrap();
+    let o = cli::run(&["quality", "--help"]);
     assert_eq!(o.status.code(), Some(0));
     let h = stdout(&o);
     for needle in [
