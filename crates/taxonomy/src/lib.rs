@@ -569,7 +569,7 @@ impl Builder {
             let child_name = self.tax.graph[idx].name.clone();
             let segs: Vec<&str> = under.segments.iter().map(|s| s.name.as_str()).collect();
             let parent_name = match segs.as_slice() {
-                [tax, node] if *tax == self.tax.name => *node,
+                [tax, node] if *tax == self.tax.name => Some(*node),
                 [tax, _] => {
                     self.errors.push(TaxonomyError::WrongTaxonomy {
                         taxonomy: self.tax.name.clone(),
@@ -579,19 +579,10 @@ impl Builder {
                     });
                     continue;
                 }
-                [node] => *node,
-                _ => {
-                    self.errors.push(TaxonomyError::UnknownParent {
-                        taxonomy: self.tax.name.clone(),
-                        name: child_name,
-                        parent: under.dotted(),
-                        file: file.to_string(),
-                        span: under.span,
-                    });
-                    continue;
-                }
+                [node] => Some(*node),
+                _ => None,
             };
-            let Some(parent) = self.tax.by_name.get(parent_name).copied() else {
+            let Some(parent) = parent_name.and_then(|n| self.tax.by_name.get(n).copied()) else {
                 self.errors.push(TaxonomyError::UnknownParent {
                     taxonomy: self.tax.name.clone(),
                     name: child_name,

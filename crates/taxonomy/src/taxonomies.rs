@@ -74,11 +74,7 @@ impl Taxonomies {
         let mut out: Vec<(usize, NodeId)> = Vec::new();
         for a in t.path_to_root(id) {
             out.push((ti, a));
-            for (ui, m) in self.links.of(ti, a) {
-                if let Some(u) = self.list.get(*ui) {
-                    out.extend(u.path_to_root(*m).into_iter().map(|p| (*ui, p)));
-                }
-            }
+            self.push_counterparts(ti, a, &mut out);
         }
         out.sort();
         out.dedup();
@@ -95,14 +91,19 @@ impl Taxonomies {
         };
         let mut out: Vec<(usize, NodeId)> =
             t.path_to_root(id).into_iter().map(|a| (ti, a)).collect();
+        self.push_counterparts(ti, id, &mut out);
+        out.sort();
+        out.dedup();
+        out
+    }
+
+    /// Appends the counterparts of node `id` of the taxonomy at `ti`, each with its ancestors.
+    fn push_counterparts(&self, ti: usize, id: NodeId, out: &mut Vec<(usize, NodeId)>) {
         for (ui, m) in self.links.of(ti, id) {
             if let Some(u) = self.list.get(*ui) {
                 out.extend(u.path_to_root(*m).into_iter().map(|p| (*ui, p)));
             }
         }
-        out.sort();
-        out.dedup();
-        out
     }
 
     /// The taxonomy with this name.

@@ -337,28 +337,10 @@ impl Quantity {
                     (v * 1e3, "g")
                 }
             }
-            d if d == Dim::TIME => {
-                if a >= 1.0 || a == 0.0 {
-                    (v, "s")
-                } else {
-                    (v * 1e3, "ms")
-                }
-            }
+            d if d == Dim::TIME => base_or_milli(v, 1.0, "s", "ms"),
             d if d == Dim::ANGLE => (v.to_degrees(), "deg"),
-            d if d == Dim::FORCE => {
-                if a >= 0.1 || a == 0.0 {
-                    (v, "N")
-                } else {
-                    (v * 1e3, "mN")
-                }
-            }
-            d if d == Dim::TORQUE => {
-                if a >= 0.1 || a == 0.0 {
-                    (v, "N*m")
-                } else {
-                    (v * 1e3, "N*mm")
-                }
-            }
+            d if d == Dim::FORCE => base_or_milli(v, 0.1, "N", "mN"),
+            d if d == Dim::TORQUE => base_or_milli(v, 0.1, "N*m", "N*mm"),
             d if d == Dim::PRESSURE => {
                 if a >= 1e6 {
                     (v * 1e-6, "MPa")
@@ -377,6 +359,21 @@ impl Quantity {
             d if d == Dim::INV_LENGTH => (v, "1/m"),
             _ => (v, ""),
         }
+    }
+}
+
+/// `v` in the `base` unit when its magnitude is at least `from` (or it is zero), else in the
+/// `milli` unit, a thousandth of it: 0.05 N reads `50 mN`, 0 N reads `0 N`.
+fn base_or_milli(
+    v: f64,
+    from: f64,
+    base: &'static str,
+    milli: &'static str,
+) -> (f64, &'static str) {
+    if v.abs() >= from || v == 0.0 {
+        (v, base)
+    } else {
+        (v * 1e3, milli)
     }
 }
 
@@ -727,6 +724,12 @@ mod tests {
     #[test]
     fn display_picks_readable_units_for_every_dimension() {
         assert_eq!(Quantity::newtons(0.005).to_string(), "5 mN");
+        // Zero and the threshold itself stay in the base unit; below it, in the milli unit.
+        assert_eq!(Quantity::newtons(0.0).to_string(), "0 N");
+        assert_eq!(Quantity::newtons(0.1).to_string(), "0.1 N");
+        assert_eq!(Quantity::newtons(-0.05).to_string(), "-50 mN");
+        assert_eq!(Quantity::new(0.0, Dim::TIME).to_string(), "0 s");
+        assert_eq!(Quantity::new(0.0, Dim::TORQUE).to_string(), "0 N*m");
         assert_eq!(Quantity::new(0.05, Dim::TORQUE).to_string(), "50 N*mm");
         assert_eq!(Quantity::new(1.2, Dim::TORQUE).to_string(), "1.2 N*m");
         assert_eq!(Quantity::new(2.0e6, Dim::PRESSURE).to_string(), "2 MPa");

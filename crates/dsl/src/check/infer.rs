@@ -722,20 +722,8 @@ impl<'a> Infer<'a> {
         }
         match (dim_of(&l.ty), dim_of(&r.ty)) {
             (Some(a), Some(b)) if a != b && !l.zero && !r.zero => {
-                let d = Diagnostic::at(
-                    Severity::Error,
-                    code::DIMENSION,
-                    self.file,
-                    rs,
-                    format!("{verb} {} {and} {}", describe(&l.ty), describe(&r.ty)),
-                    format!("this is {}", describe(&r.ty)),
-                )
-                .with_label(Label::secondary(
-                    self.file,
-                    ls,
-                    format!("this is {}", describe(&l.ty)),
-                ));
-                self.push(d);
+                let message = format!("{verb} {} {and} {}", describe(&l.ty), describe(&r.ty));
+                self.operands_mismatch(code::DIMENSION, message, (l, ls), (r, rs));
                 false
             }
             _ => true,
@@ -839,24 +827,12 @@ impl<'a> Infer<'a> {
             && !l.zero
             && !r.zero
         {
-            let d = Diagnostic::at(
-                Severity::Error,
-                code::DIMENSION,
-                self.file,
-                rs,
-                format!(
-                    "cannot subtract {} from {}",
-                    describe(&r.ty),
-                    describe(&l.ty)
-                ),
-                format!("this is {}", describe(&r.ty)),
-            )
-            .with_label(Label::secondary(
-                self.file,
-                ls,
-                format!("this is {}", describe(&l.ty)),
-            ));
-            self.push(d);
+            let message = format!(
+                "cannot subtract {} from {}",
+                describe(&r.ty),
+                describe(&l.ty)
+            );
+            self.operands_mismatch(code::DIMENSION, message, (l, ls), (r, rs));
             return false;
         }
         self.same_quantity(l, ls, r, rs, "cannot subtract", "from")
@@ -894,17 +870,29 @@ impl<'a> Infer<'a> {
         {
             return;
         }
-        let c = mismatch_code(&l.ty, &r.ty);
+        let message = format!(
+            "cannot compare {} with {}",
+            describe(&l.ty),
+            describe(&r.ty)
+        );
+        self.operands_mismatch(mismatch_code(&l.ty, &r.ty), message, (l, ls), (r, rs));
+    }
+
+    /// Reports two operands that do not go together: the error at the right operand, the left
+    /// one as context, each labelled with what it is.
+    fn operands_mismatch(
+        &mut self,
+        c: &'static str,
+        message: String,
+        (l, ls): (&Inferred, Span),
+        (r, rs): (&Inferred, Span),
+    ) {
         let d = Diagnostic::at(
             Severity::Error,
             c,
             self.file,
             rs,
-            format!(
-                "cannot compare {} with {}",
-                describe(&l.ty),
-                describe(&r.ty)
-            ),
+            message,
             format!("this is {}", describe(&r.ty)),
         )
         .with_label(Label::secondary(

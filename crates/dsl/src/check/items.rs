@@ -297,6 +297,18 @@ fn bind(cx: &mut Infer<'_>, scope: &mut Scope, name: &Ident, ty: Ty, from_exists
     });
 }
 
+/// An action whose target it cannot change (`derive` of a non-entity, `set` of a fact).
+fn wrong_target(cx: &mut Infer<'_>, verb: &str, target: &Path, label: &str) {
+    cx.diags.push(Diagnostic::at(
+        Severity::Error,
+        code::WRONG_PLACE,
+        cx.file,
+        target.span,
+        format!("cannot {verb} `{}`", ptext(target)),
+        label,
+    ));
+}
+
 fn action(cx: &mut Infer<'_>, a: &Action, scope: &mut Scope) {
     match a {
         Action::Derive { target, value, .. } => {
@@ -310,14 +322,12 @@ fn action(cx: &mut Infer<'_>, a: &Action, scope: &mut Scope) {
                         cx.fits(&want, &i, value.span, &format!("`{}`", ptext(target)));
                     }
                 }
-                _ => cx.diags.push(Diagnostic::at(
-                    Severity::Error,
-                    code::WRONG_PLACE,
-                    cx.file,
-                    target.span,
-                    format!("cannot derive `{}`", ptext(target)),
+                _ => wrong_target(
+                    cx,
+                    "derive",
+                    target,
                     "derive sets a slot of an entity: `object.NAME`, `task.NAME`, `hand.NAME` or `scene.NAME`",
-                )),
+                ),
             }
         }
         Action::Set { target, value, .. } => {
@@ -325,14 +335,12 @@ fn action(cx: &mut Infer<'_>, a: &Action, scope: &mut Scope) {
             let ok = target.segments.len() >= 2
                 && target.segments.first().is_some_and(|s| s.name == "planner");
             if !ok {
-                cx.diags.push(Diagnostic::at(
-                    Severity::Error,
-                    code::WRONG_PLACE,
-                    cx.file,
-                    target.span,
-                    format!("cannot set `{}`", ptext(target)),
+                wrong_target(
+                    cx,
+                    "set",
+                    target,
                     "set changes a planner parameter: `planner.NAME`; use `derive` for facts",
-                ));
+                );
             }
         }
         Action::Suggest { node, cf, .. } => {
