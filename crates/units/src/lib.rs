@@ -9,11 +9,13 @@ use std::ops::{Div, Mul};
 
 use serde::{Serialize, Serializer};
 
-/// Standard gravity used throughout. DOMAIN.md's closed-form grip forces use 9.81 m/s^2.
+/// Gravity used throughout, in m/s^2: rounded to 9.81 as gripper vendors' grip-force formula
+/// (squeeze per jaw m (g + a) S / (n mu)) writes it, so the closed-form grip forces the tests
+/// check (9.81 N per jaw for 1 kg at mu = 0.5) come out exactly.
 pub const GRAVITY: f64 = 9.81;
 
 /// The standard acceleration of gravity g_n (ISO 80000-3), exact: the unit `gn` of the language.
-/// The mechanics keep [`GRAVITY`], the rounded value DOMAIN.md's closed forms use.
+/// The mechanics keep [`GRAVITY`], the rounded value of the grip-force formulas.
 pub const STANDARD_GRAVITY: f64 = 9.806_65;
 
 /// Exponents of the base dimensions: length (m), mass (kg), time (s), angle (rad).
