@@ -164,7 +164,8 @@ impl fmt::Display for Failure {
     }
 }
 
-fn effect_text(e: &Effect) -> String {
+/// What one action of a firing did, as one line (`derive x = 1 (was 0)`, `suggest n cf 0.5`).
+pub fn effect_text(e: &Effect) -> String {
     match e {
         Effect::Derived {
             fact,
@@ -250,7 +251,9 @@ pub fn firing_text(fr: &Firing, indent: &str) -> String {
     s
 }
 
-fn evidence_line(e: &EvidenceItem) -> String {
+/// One item of a choice's evidence as one line: the certainty factor, the node, the rule and
+/// its firing.
+pub fn evidence_line(e: &EvidenceItem) -> String {
     format!(
         "{} on {} from rule {} (firing #{})",
         cf(e.cf),

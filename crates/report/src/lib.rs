@@ -20,7 +20,6 @@ pub mod html;
 pub mod markdown;
 pub mod model;
 pub mod svg;
-mod views;
 
 use std::path::{Path, PathBuf};
 

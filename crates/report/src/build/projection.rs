@@ -7,7 +7,7 @@ use geo::{ConvexHull, MultiPoint, Point};
 
 use planner::result::{Drawing, DrawnBox, Grip, Outline, Plan};
 
-use super::model::{Arrow, ConeMark, P2, Shape, View, Views};
+use crate::model::{Arrow, ConeMark, P2, Shape, View, Views};
 
 /// One view: the world axes to the right and up, and the axis (with its sign) that points
 /// towards the viewer.
@@ -280,7 +280,7 @@ fn arrow_points(a: &Option<Arrow>) -> Vec<P2> {
 
 /// The views of a plan with a drawing; the windows frame the object, the gripper and the
 /// arrows, each padded, all of one size.
-pub fn of(plan: &Plan) -> Option<Views> {
+pub(super) fn views(plan: &Plan) -> Option<Views> {
     let d = plan.drawing.as_ref()?;
     let half_angle = plan.hand.friction.max(0.0).atan();
     let mut views: Vec<View> = VIEWS
