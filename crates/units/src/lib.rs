@@ -4,6 +4,8 @@
 //! the checker can reject `object.width > 30 deg`. Percent is dimensionless with a factor of 0.01:
 //! `75%` and `0.75` are the same value.
 
+#![warn(missing_docs)]
+
 use std::fmt;
 use std::ops::{Div, Mul};
 
@@ -21,13 +23,18 @@ pub const STANDARD_GRAVITY: f64 = 9.806_65;
 /// Exponents of the base dimensions: length (m), mass (kg), time (s), angle (rad).
 #[derive(Clone, Copy, PartialEq, Eq, Hash, Debug, Default, PartialOrd, Ord)]
 pub struct Dim {
+    /// Exponent of length (metre).
     pub length: i8,
+    /// Exponent of mass (kilogram).
     pub mass: i8,
+    /// Exponent of time (second).
     pub time: i8,
+    /// Exponent of angle (radian), kept apart from dimensionless.
     pub angle: i8,
 }
 
 impl Dim {
+    /// A dimension from its four exponents: length, mass, time, angle.
     pub const fn new(length: i8, mass: i8, time: i8, angle: i8) -> Dim {
         Dim {
             length,
@@ -36,26 +43,43 @@ impl Dim {
             angle,
         }
     }
+    /// A pure number (also percent).
     pub const DIMENSIONLESS: Dim = Dim::new(0, 0, 0, 0);
+    /// m
     pub const LENGTH: Dim = Dim::new(1, 0, 0, 0);
+    /// m^2
     pub const AREA: Dim = Dim::new(2, 0, 0, 0);
+    /// m^3
     pub const VOLUME: Dim = Dim::new(3, 0, 0, 0);
+    /// 1/m (a curvature).
     pub const INV_LENGTH: Dim = Dim::new(-1, 0, 0, 0);
+    /// kg
     pub const MASS: Dim = Dim::new(0, 1, 0, 0);
+    /// s
     pub const TIME: Dim = Dim::new(0, 0, 1, 0);
+    /// rad
     pub const ANGLE: Dim = Dim::new(0, 0, 0, 1);
+    /// m/s
     pub const VELOCITY: Dim = Dim::new(1, 0, -1, 0);
+    /// m/s^2
     pub const ACCELERATION: Dim = Dim::new(1, 0, -2, 0);
+    /// N = kg*m/s^2
     pub const FORCE: Dim = Dim::new(1, 1, -2, 0);
+    /// N*m
     pub const TORQUE: Dim = Dim::new(2, 1, -2, 0);
+    /// kg/m^3
     pub const DENSITY: Dim = Dim::new(-3, 1, 0, 0);
+    /// Pa = N/m^2
     pub const PRESSURE: Dim = Dim::new(-1, 1, -2, 0);
+    /// kg*m^2 (moment of inertia).
     pub const INERTIA: Dim = Dim::new(2, 1, 0, 0);
 
+    /// True for a pure number.
     pub fn is_dimensionless(self) -> bool {
         self == Dim::DIMENSIONLESS
     }
 
+    /// This dimension raised to the power `n`: `LENGTH.powi(2)` is `AREA`.
     pub fn powi(self, n: i8) -> Dim {
         Dim::new(
             self.length.saturating_mul(n),
@@ -65,6 +89,7 @@ impl Dim {
         )
     }
 
+    /// The reciprocal dimension: `TIME.inv()` is per second.
     pub fn inv(self) -> Dim {
         self.powi(-1)
     }
@@ -180,7 +205,9 @@ impl Serialize for Dim {
 /// A unit symbol the language knows.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct UnitDef {
+    /// The symbol as written in the language: `mm`, `N`, `%`.
     pub symbol: &'static str,
+    /// What the unit measures.
     pub dim: Dim,
     /// Multiply a value in this unit by `factor` to get SI.
     pub factor: f64,
@@ -245,17 +272,29 @@ pub fn unit_symbols() -> impl Iterator<Item = &'static str> {
 /// A resolved unit expression: its dimension and its factor to SI.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ResolvedUnit {
+    /// What the unit measures.
     pub dim: Dim,
+    /// Multiply a value in this unit by `factor` to get SI.
     pub factor: f64,
 }
 
 /// Error from resolving a unit expression; `index` is the offending term.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum UnitError {
+    /// A symbol the unit table does not hold.
     #[error("unknown unit `{symbol}`")]
-    Unknown { index: usize, symbol: String },
+    Unknown {
+        /// Position of the term in the unit expression.
+        index: usize,
+        /// The symbol as written.
+        symbol: String,
+    },
+    /// `%` written as one factor of a compound unit (`%/s`), which has no meaning.
     #[error("`%` cannot be combined with other units")]
-    PercentCompound { index: usize },
+    PercentCompound {
+        /// Position of the `%` term in the unit expression.
+        index: usize,
+    },
 }
 
 /// Resolves a product of unit terms, each `(symbol, exponent)`: `N*m` is
@@ -280,26 +319,34 @@ pub fn resolve_unit(terms: &[(&str, i8)]) -> Result<ResolvedUnit, UnitError> {
 /// A value in SI base units with its dimension.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct Quantity {
+    /// The value in SI base units (m, kg, s, rad, and their products).
     pub value: f64,
+    /// What the value measures.
     pub dim: Dim,
 }
 
 impl Quantity {
+    /// A value already in SI for the dimension `dim`.
     pub const fn new(value: f64, dim: Dim) -> Quantity {
         Quantity { value, dim }
     }
+    /// A pure number.
     pub const fn scalar(value: f64) -> Quantity {
         Quantity::new(value, Dim::DIMENSIONLESS)
     }
+    /// A length in metres.
     pub const fn meters(value: f64) -> Quantity {
         Quantity::new(value, Dim::LENGTH)
     }
+    /// A mass in kilograms.
     pub const fn kilograms(value: f64) -> Quantity {
         Quantity::new(value, Dim::MASS)
     }
+    /// A force in newtons.
     pub const fn newtons(value: f64) -> Quantity {
         Quantity::new(value, Dim::FORCE)
     }
+    /// An angle in radians.
     pub const fn radians(value: f64) -> Quantity {
         Quantity::new(value, Dim::ANGLE)
     }
@@ -383,8 +430,11 @@ fn base_or_milli(
 #[derive(Clone, Copy, Debug, PartialEq, Eq, thiserror::Error)]
 #[error("cannot {op} {lhs} and {rhs}")]
 pub struct DimensionMismatch {
+    /// The operation that needed one dimension: `add`, `subtract`, `compare`.
     pub op: &'static str,
+    /// The left operand's dimension.
     pub lhs: Dim,
+    /// The right operand's dimension.
     pub rhs: Dim,
 }
 
