@@ -61,7 +61,8 @@ fn face_pair_record_ty() -> Ty {
 }
 
 /// `face_pairs(object, max_width: L, max_angle: A, min_width: L)`: pairs of nearly opposite
-/// planar faces a parallel jaw can close on (the seed paper's graspable face pairs): faces whose
+/// planar faces a parallel jaw can close on (the graspable face pairs of Thapa's "Automatic Grasping Techniques Used in Robot or Automatic
+/// Machine to Grasp Intricate Solid Object"): faces whose
 /// normals are within `max_angle` of opposite (psi < 2 atan mu for friction mu), at most
 /// `max_width` apart. Only facets a pad can rest on count as faces (at least a tenth of the
 /// hand's pad, see `geometry::gripper_face_pairs`), as in the grip planner. Largest overlap
@@ -215,8 +216,10 @@ fn load_params() -> Vec<ParamSig> {
     ]
 }
 
-/// The mechanics builtins: the seed's graspability of a face pair and the grip forces against
-/// slip (DOMAIN.md section 3), computed by `mechanics`.
+/// The mechanics builtins: the graspability of a face pair (Fearing, "Simplified grasping and
+/// manipulation with dextrous robot hands", 1986, as Thapa applies it) and the grip forces
+/// against slip (the parallel-jaw force F >= m (g + a) S / (n mu) of gripper vendors' sizing
+/// guides), computed by `mechanics`.
 fn mechanics_builtins() -> Vec<FnBuiltin> {
     use mechanics::graspability::{graspable, max_vertex_angle, min_friction};
     use mechanics::slip::{PadPressure, rotational_grip, translational_grip};

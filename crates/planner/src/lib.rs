@@ -15,7 +15,9 @@
 //! - [`evaluate`]: slip, twist, force closure and epsilon with soft fingers (2);
 //! - [`rank`]: the weighted score, term by term (2);
 //! - [`two_finger`] and [`triples`]: the searches;
-//! - [`phases`]: the seed's four grasp phases for the chosen grip;
+//! - [`phases`]: the four grasp phases (Fearing 1986, as Bhola Thapa's "Automatic Grasping
+//!   Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid Object" lists them)
+//!   for the chosen grip;
 //! - [`result`]: the plan's types and JSON; [`text`]: the text for people.
 
 pub mod candidates;
@@ -172,7 +174,7 @@ pub fn plan_with(
         drawing: model
             .zip(placement.as_ref())
             .filter(|_| opts.drawing)
-            .map(|(m, p)| drawing::of(m, p, &problem.obstacles)),
+            .map(|(m, p)| drawing::scene_drawing(m, p, &problem.obstacles)),
         third_finger: None,
     };
     let Some(choice) = &inf.chosen else {

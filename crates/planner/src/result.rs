@@ -83,11 +83,12 @@ pub struct Plan {
     /// given by facts only).
     pub drawing: Option<Drawing>,
     /// When two fingers found no grip because the faces meet beyond the friction limit: where a
-    /// third finger would restore equilibrium (the seed's figures 8-9).
+    /// third finger would restore equilibrium (figures 8-9 of Bhola Thapa's "Automatic Grasping
+    /// Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid Object").
     pub third_finger: Option<ThirdFingerAdvice>,
 }
 
-/// The seed's third finger for a pair of faces two fingers cannot hold: the planar question in
+/// Thapa's third finger for a pair of faces two fingers cannot hold: the planar question in
 /// the plane of the two faces' normals (world frame, m).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ThirdFingerAdvice {
@@ -250,7 +251,7 @@ pub enum Source {
     Triple,
 }
 
-/// A grip: the seed's (g, v_a, v_o) with the opening, the force and the contacts.
+/// A grip: Thapa's (g, v_a, v_o) with the opening, the force and the contacts.
 #[derive(Clone, Debug, Serialize)]
 pub struct Grip {
     /// Candidate number (stable for one input).
@@ -305,7 +306,7 @@ pub struct Margins {
     pub epsilon_l1: f64,
     /// Ferrari-Canny epsilon, each normal force bounded.
     pub epsilon_linf: f64,
-    /// The seed's graspability of the two faces (two-finger grips).
+    /// Thapa's graspability of the two faces (two-finger grips).
     pub graspability: Option<Graspability>,
     /// friction angle less the larger angle between the squeeze line and a contact normal
     /// (rad): how far inside both friction cones the squeeze acts (Nguyen's test).
@@ -728,7 +729,7 @@ pub struct CandidateCounts {
     pub unexamined: usize,
 }
 
-/// One of the seed's four grasp phases (Fearing 1986).
+/// One of the four grasp phases (Fearing 1986, as Thapa lists them).
 #[derive(Clone, Debug, Serialize)]
 #[serde(tag = "phase", rename_all = "snake_case")]
 pub enum Phase {
@@ -762,7 +763,7 @@ pub enum Phase {
         /// normal, in the plane of the squeeze line and the normals); two opposed pads only.
         alpha: Option<[f64; 2]>,
         friction_angle: f64,
-        /// The force-angle curve as the part turns by beta (seed's figures 6-7).
+        /// The force-angle curve as the part turns by beta (Thapa's figures 6-7).
         curve: Option<ForceAngleCurve>,
         /// Net force and moment of the normal forces alone (what friction must take up).
         normal_couple: Option<FingerCouple>,

@@ -314,7 +314,8 @@ pub struct AngleSample {
     pub stick2: bool,
 }
 
-/// The seed's figures 6-7: the force angles against the part's rotation.
+/// Figures 6-7 of Bhola Thapa's "Automatic Grasping Techniques Used in Robot or Automatic
+/// Machine to Grasp Intricate Solid Object": the force angles against the part's rotation.
 #[derive(Clone, Debug, Serialize)]
 pub struct ForceAngle {
     /// Vertex angle between the gripped faces (rad).
@@ -394,7 +395,7 @@ pub struct RejectionRow {
 pub struct Rejections {
     pub total: usize,
     pub rows: Vec<RejectionRow>,
-    /// Where a third finger would hold faces two fingers cannot (the seed's figures 8-9), in
+    /// Where a third finger would hold faces two fingers cannot (figures 8-9 of Thapa's paper), in
     /// words.
     pub third_finger: Option<String>,
     /// The candidate funnel: `facets`, `face pairs`, ..., `clear`, each with its count.

@@ -1,4 +1,5 @@
-//! The force-angle diagram of the seed's figures 6-7 (after Fearing 1986): the force angles
+//! The force-angle diagram of figures 6-7 of Bhola Thapa's "Automatic Grasping Techniques Used
+//! in Robot or Automatic Machine to Grasp Intricate Solid Object" (after Fearing 1986): the force angles
 //! alpha1 and alpha2 at the two fingers against the part's rotation beta, the friction band
 //! -phi..phi shaded (a finger sticks while its angle is inside it), the window of rotations for
 //! which both stick, and the grip's state at beta = 0.
