@@ -13,9 +13,13 @@ use units::{Quantity, format_number};
 pub enum AttrValue {
     /// A bare word or dotted name: `power`, `cutkosky.precision`.
     Symbol(String),
+    /// A string literal, unquoted.
     Str(String),
+    /// `true` or `false`.
     Bool(bool),
+    /// A number with its unit, in SI.
     Number(Quantity),
+    /// `[a, b]`, each element read the same way.
     List(Vec<AttrValue>),
     /// An expression that is not a literal, kept as a readable summary.
     Other(String),

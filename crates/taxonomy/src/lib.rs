@@ -7,6 +7,8 @@
 //! takes every block of one taxonomy, in declaration order, and reports duplicate names or
 //! numbers, unknown parents and attachment cycles with the file and span of the offending node.
 
+#![warn(missing_docs)]
+
 mod attr;
 mod mapping;
 mod render;
@@ -53,6 +55,7 @@ pub struct TaxNode {
     pub attributes: Vec<(String, AttrValue)>,
     /// The file that declared the node (relative path as loaded).
     pub file: Arc<str>,
+    /// The node's declaration in that file.
     pub span: Span,
     #[serde(skip)]
     parent: Option<NodeIndex<u32>>,
@@ -75,68 +78,109 @@ impl TaxNode {
 /// One block of a taxonomy to build from, with the file it came from.
 #[derive(Clone, Copy, Debug)]
 pub struct TaxonomyBlock<'a> {
+    /// The file's path as loaded, for errors and node sites.
     pub file: &'a str,
+    /// The parsed `taxonomy` block.
     pub decl: &'a TaxonomyDecl,
 }
 
 /// A fault in the taxonomy's structure, located at the offending node.
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum TaxonomyError {
+    /// Two nodes of one taxonomy share an identifier.
     #[error("node `{name}` is declared twice in taxonomy `{taxonomy}`")]
     DuplicateName {
+        /// The taxonomy.
         taxonomy: String,
+        /// The identifier declared twice.
         name: String,
+        /// The file of the second declaration.
         file: String,
+        /// The second declaration's name.
         span: Span,
         /// Where the first declaration is.
         first_file: String,
+        /// The first declaration's name.
         first_span: Span,
     },
+    /// Two nodes of one taxonomy share a number (`#3`).
     #[error("number #{number} is used twice in taxonomy `{taxonomy}` (`{first}` and `{second}`)")]
     DuplicateNumber {
+        /// The taxonomy.
         taxonomy: String,
+        /// The number used twice.
         number: u32,
+        /// The node that had the number first.
         first: String,
+        /// The node that repeats it.
         second: String,
+        /// The file of the second node.
         file: String,
+        /// The second node's number.
         span: Span,
     },
+    /// `under` names a node the taxonomy does not have.
     #[error("node `{name}` attaches under `{parent}`, which taxonomy `{taxonomy}` does not have")]
     UnknownParent {
+        /// The taxonomy.
         taxonomy: String,
+        /// The node being attached.
         name: String,
+        /// The parent as written.
         parent: String,
+        /// The file of the `under`.
         file: String,
+        /// The parent's name in the `under`.
         span: Span,
     },
+    /// `under` would make a node its own ancestor.
     #[error(
         "node `{name}` attaches under `{parent}`, which is `{name}` itself or one of its descendants"
     )]
     Cycle {
+        /// The node being attached.
         name: String,
+        /// The parent as written.
         parent: String,
+        /// The file of the `under`.
         file: String,
+        /// The parent's name in the `under`.
         span: Span,
     },
+    /// `under` names a node of another taxonomy.
     #[error("`under` names taxonomy `{given}`, but the block is taxonomy `{taxonomy}`")]
     WrongTaxonomy {
+        /// The block's taxonomy.
         taxonomy: String,
+        /// The taxonomy the `under` names.
         given: String,
+        /// The file of the `under`.
         file: String,
+        /// The parent's name in the `under`.
         span: Span,
     },
+    /// The taxonomy's blocks declare no node.
     #[error("taxonomy `{taxonomy}` has no nodes")]
-    Empty { taxonomy: String },
+    Empty {
+        /// The taxonomy.
+        taxonomy: String,
+    },
+    /// A mapping attribute (`feix: 3`) names no node of the other taxonomy.
     #[error(
         "node `{name}` of taxonomy `{taxonomy}` maps to `{value}`, which is no node of taxonomy `{other}`"
     )]
     BadMapping {
+        /// The taxonomy of the node holding the attribute.
         taxonomy: String,
+        /// The node holding the attribute.
         name: String,
         /// The taxonomy the attribute's key names.
         other: String,
+        /// The attribute's value as written.
         value: String,
+        /// The file of the node.
         file: String,
+        /// The node's declaration.
         span: Span,
     },
 }

@@ -131,10 +131,12 @@ impl Taxonomies {
         self.list.iter().map(|t| t.name()).collect()
     }
 
+    /// How many taxonomies there are.
     pub fn len(&self) -> usize {
         self.list.len()
     }
 
+    /// True when the knowledge base declares no taxonomy.
     pub fn is_empty(&self) -> bool {
         self.list.is_empty()
     }
