@@ -29,6 +29,7 @@ pub use evaluation;
 pub use geometry;
 pub use kb;
 pub use lsp;
+pub use lsp;
 pub use mechanics;
 pub use planner;
 pub use problem;

@@ -73,6 +73,7 @@ const LAYERS: &[(&str, &[&str], &[&str])] = &[
         &["nalgebra", "geo"],
     ),
     ("report", &["engine", "planner", "units"], &["geo"]),
+    ("lsp", &["dsl", "kb", "units"], &["lsp-server", "lsp-types"]),
     (
         "repl",
         &[
@@ -88,6 +89,7 @@ const LAYERS: &[(&str, &[&str], &[&str])] = &[
             "engine",
             "evaluation",
             "kb",
+            "lsp",
             "mechanics",
             "planner",
             "problem",
@@ -109,6 +111,7 @@ const FREE_CRATES: &[&str] = &[
     "insta",
     "criterion",
     "roxmltree",
+    "snapbox",
 ];
 
 fn layer(module: &str) -> Option<(&'static [&'static str], &'static [&'static str])> {

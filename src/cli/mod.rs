@@ -11,6 +11,7 @@ pub mod check;
 pub mod choose;
 pub mod evaluate;
 pub mod fmt;
+pub mod lsp;
 pub mod plan;
 pub mod poses;
 pub mod quality;
@@ -75,6 +76,8 @@ pub enum Command {
     Taxonomy(taxonomy::TaxonomyArgs),
     /// Interactive session: state facts, choose, plan, ask why
     Repl(repl::ReplArgs),
+    /// Language server for editors (LSP on stdio): diagnostics, hover, completion, formatting
+    Lsp(lsp::LspArgs),
 }
 
 /// Entry point of the binary.
@@ -104,6 +107,7 @@ pub fn run(command: Command) -> Outcome {
         Command::Calibrate(a) => calibrate::run(a),
         Command::Taxonomy(a) => taxonomy::run(a),
         Command::Repl(a) => repl::run(a),
+        Command::Lsp(a) => lsp::run(a),
     }
 }
 
