@@ -38,6 +38,7 @@ pub mod primitive;
 pub mod resting;
 pub mod sampling;
 pub mod scene;
+pub mod silhouette;
 pub mod triples;
 
 pub use antipodal::{AntipodalPair, AntipodalParams, antipodal_pairs, antipodal_through};
@@ -69,4 +70,5 @@ pub use scene::{
     Obstacle, ObstacleShape, Scene, SweepOutcome, SweepParams, SweepTarget, sweep_approach,
     sweep_scene,
 };
+pub use silhouette::silhouette;
 pub use triples::{ContactTriple, SurfaceContact, TripleParams, contact_triples};
