@@ -13,12 +13,16 @@ use units::{Quantity, ResolvedUnit, UnitError, resolve_unit};
 /// Byte range `[start, end)` in one file.
 #[derive(Clone, Copy, Debug, Default, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub struct Span {
+    /// First byte.
     pub start: usize,
+    /// One past the last byte.
     pub end: usize,
 }
 
 impl Span {
+    /// The empty span at offset 0, for nodes built without a source (tests, defaults).
     pub const DUMMY: Span = Span { start: 0, end: 0 };
+    /// The bytes `start .. end`.
     pub fn new(start: usize, end: usize) -> Span {
         Span { start, end }
     }
@@ -26,9 +30,11 @@ impl Span {
     pub fn to(self, other: Span) -> Span {
         Span::new(self.start.min(other.start), self.end.max(other.end))
     }
+    /// Its length in bytes.
     pub fn len(&self) -> usize {
         self.end.saturating_sub(self.start)
     }
+    /// True for an empty span.
     pub fn is_empty(&self) -> bool {
         self.len() == 0
     }
@@ -37,14 +43,18 @@ impl Span {
 /// A name as written, with its span.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Ident {
+    /// The name as written.
     pub name: String,
+    /// Where it is written.
     pub span: Span,
 }
 
 /// A dotted name: `object.mass`, `cutkosky.precision`, `planner.weight.com_distance`, `low`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Path {
+    /// The names between the dots, in order.
     pub segments: Vec<Ident>,
+    /// The whole dotted name.
     pub span: Span,
 }
 
@@ -62,14 +72,18 @@ impl Path {
 /// A string literal; `value` has escapes resolved.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct StrLit {
+    /// The text with escapes resolved.
     pub value: String,
+    /// The literal, quotes included.
     pub span: Span,
 }
 
 /// A comment, kept so the formatter loses none. `text` includes the delimiters (`// ...`, `/* */`).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Comment {
+    /// The comment's text, delimiters included.
     pub text: String,
+    /// Where it is written.
     pub span: Span,
     /// True for a block comment `/* ... */`.
     pub block: bool,
@@ -78,16 +92,20 @@ pub struct Comment {
 /// One parsed file.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SourceFile {
+    /// The top-level declarations, in source order.
     pub items: Vec<Item>,
     /// Every comment in the file, in source order.
     pub comments: Vec<Comment>,
+    /// The whole file.
     pub span: Span,
 }
 
 /// A top-level declaration.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum Item {
+    /// `taxonomy cutkosky "..." { ... }`
     Taxonomy(TaxonomyDecl),
+    /// `rule name "rationale" when ... then ... end`
     Rule(RuleDecl),
     /// `object`, `task`, `hand`, `scene`, `material` blocks, or a bare reference `hand human`.
     Entity(EntityDecl),
@@ -103,6 +121,7 @@ pub enum Item {
 }
 
 impl Item {
+    /// Where the item is written.
     pub fn span(&self) -> Span {
         match self {
             Item::Taxonomy(t) => t.span,
@@ -122,13 +141,17 @@ impl Item {
 /// `taxonomy cutkosky "Cutkosky (1989) ..." { node grasp { ... } }`
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct TaxonomyDecl {
+    /// The taxonomy's name: `cutkosky`, `feix`.
     pub name: Ident,
+    /// The description string after the name.
     pub doc: Option<StrLit>,
     /// Usually one root node.
     pub nodes: Vec<NodeDecl>,
+    /// The whole block.
     pub span: Span,
 }
 
+/// How a taxonomy node was declared.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 pub enum NodeKeyword {
     /// `node`: an internal (or unnumbered) node.
@@ -141,7 +164,9 @@ pub enum NodeKeyword {
 /// `grasp large_diameter #1 "Large Diameter" { thumb: abducted }`
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct NodeDecl {
+    /// `node` or `grasp`.
     pub keyword: NodeKeyword,
+    /// The identifier, unique within the taxonomy.
     pub name: Ident,
     /// `node x under cutkosky.power { ... }` at a taxonomy's top level attaches the node to a
     /// parent declared elsewhere (possibly in another file); this is how files extend a taxonomy,
@@ -153,7 +178,9 @@ pub struct NodeDecl {
     pub label: Option<StrLit>,
     /// Attributes (`side: power`, `description: "..."`), in source order.
     pub props: Vec<Property>,
+    /// Nodes declared inside the braces.
     pub children: Vec<NodeDecl>,
+    /// The whole declaration.
     pub span: Span,
 }
 
@@ -170,15 +197,21 @@ pub struct NodeDecl {
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RuleDecl {
+    /// The rule's name, unique in the knowledge base.
     pub name: Ident,
     /// The rationale, naming its source. Required by the checker (a warning when absent).
     pub rationale: Option<StrLit>,
+    /// `salience 10`: the rule's priority among the rules ready to fire.
     pub salience: Option<(i64, Span)>,
+    /// The `when` part, all of which must hold.
     pub conditions: Vec<Condition>,
+    /// The `then` part, run in order.
     pub actions: Vec<Action>,
+    /// From `rule` to `end`.
     pub span: Span,
 }
 
+/// One line of a rule's `when` part.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum Condition {
     /// A boolean expression: `task.dexterity > 75%`, `object.fragile`, `count(pairs) > 0`.
@@ -186,8 +219,11 @@ pub enum Condition {
     /// `pairs = face_pairs(object, max_width: hand.max_opening)`: binds a name for later
     /// conditions and actions. Fails (the rule does not match) if the value is unknown.
     Bind {
+        /// The name bound.
         name: Ident,
+        /// Its value.
         value: Expr,
+        /// The whole binding.
         span: Span,
     },
     /// `exists obstacle o where o.height > object.height`, or `not exists obstacle`.
@@ -195,6 +231,7 @@ pub enum Condition {
 }
 
 impl Condition {
+    /// Where the condition is written.
     pub fn span(&self) -> Span {
         match self {
             Condition::Test(e) => e.span,
@@ -204,6 +241,7 @@ impl Condition {
     }
 }
 
+/// `[not] exists KIND [NAME] [where FILTER]`: whether some entity of a kind matches.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ExistsCond {
     /// `not exists ...`
@@ -212,33 +250,60 @@ pub struct ExistsCond {
     pub kind: Ident,
     /// The name the entity is bound to inside `filter` (defaults to the kind's name).
     pub binding: Option<Ident>,
+    /// What the entity must satisfy (`where ...`); none means any entity of the kind.
     pub filter: Option<Expr>,
+    /// The whole condition.
     pub span: Span,
 }
 
+/// One line of a rule's `then` part.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum Action {
     /// `derive object.jaw_graspable = true`
     Derive {
+        /// The fact set: `ENTITY.SLOT`.
         target: Path,
+        /// Its value.
         value: Expr,
+        /// The whole action.
         span: Span,
     },
     /// `suggest cutkosky.precision cf 0.8` (cf in [-1, 1]; negative is evidence against).
-    Suggest { node: Path, cf: Expr, span: Span },
+    Suggest {
+        /// The grasp or branch: `cutkosky.precision`.
+        node: Path,
+        /// The certainty factor.
+        cf: Expr,
+        /// The whole action.
+        span: Span,
+    },
     /// `rule_out cutkosky.precision`
-    RuleOut { node: Path, span: Span },
+    RuleOut {
+        /// The grasp or branch excluded.
+        node: Path,
+        /// The whole action.
+        span: Span,
+    },
     /// `set planner.safety_factor = 2`
     Set {
+        /// The planner parameter: `planner.NAME`.
         target: Path,
+        /// Its value.
         value: Expr,
+        /// The whole action.
         span: Span,
     },
     /// `note "the part is heavy: {object.mass}"` (`{path}` is replaced by the value).
-    Note { text: StrLit, span: Span },
+    Note {
+        /// The text, with `{path}` placeholders.
+        text: StrLit,
+        /// The whole action.
+        span: Span,
+    },
 }
 
 impl Action {
+    /// Where the action is written.
     pub fn span(&self) -> Span {
         match self {
             Action::Derive { span, .. }
@@ -253,16 +318,23 @@ impl Action {
 // ---------------------------------------------------------------------------------------------
 // Entities, slots, friction
 
+/// The keyword of an entity block.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub enum EntityKind {
+    /// `object`: the part to grasp.
     Object,
+    /// `task`: what the grasp is for.
     Task,
+    /// `hand`: the gripper or the human hand.
     Hand,
+    /// `scene`: the support and the obstacles.
     Scene,
+    /// `material`: a material's properties.
     Material,
 }
 
 impl EntityKind {
+    /// The keyword as written: `object`, `task`, ...
     pub fn keyword(self) -> &'static str {
         match self {
             EntityKind::Object => "object",
@@ -278,11 +350,15 @@ impl EntityKind {
 /// `hand robotiq_2f85 { ... }`, or a reference with no body: `hand human`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct EntityDecl {
+    /// Which kind of entity.
     pub kind: EntityKind,
+    /// Its name.
     pub name: Ident,
+    /// The description string after the name.
     pub doc: Option<StrLit>,
     /// `None` for a bare reference (`hand human`): the entity comes from a library.
     pub body: Option<Vec<Property>>,
+    /// The whole block.
     pub span: Span,
 }
 
@@ -292,20 +368,28 @@ pub struct EntityDecl {
 /// - `key label: expr`                   (`obstacle wall: box(size: [...], at: [...])`)
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Property {
+    /// The slot or keyword: `mass`, `dexterity`.
     pub key: Ident,
+    /// The name in `key label: expr` (`obstacle wall: ...`).
     pub label: Option<Ident>,
+    /// The value.
     pub value: Expr,
     /// Whether a `:` was written (the formatter keeps the author's choice for keyword keys).
     pub colon: bool,
+    /// The whole property.
     pub span: Span,
 }
 
 /// `slots object "Facts about the object" { mass: mass "total mass"  fragile: bool }`
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SlotsDecl {
+    /// The entity kind whose slots these are: `object`, `task`, ...
     pub kind: Ident,
+    /// The description string.
     pub doc: Option<StrLit>,
+    /// The slots, in source order.
     pub slots: Vec<SlotDecl>,
+    /// The whole block.
     pub span: Span,
 }
 
@@ -314,26 +398,39 @@ pub struct SlotsDecl {
 /// `one_of(low, medium, high)`, `any`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SlotDecl {
+    /// The slot's name.
     pub name: Ident,
+    /// Its type, as an expression.
     pub ty: Expr,
+    /// What the slot means, shown in explanations.
     pub doc: Option<StrLit>,
+    /// The whole declaration.
     pub span: Span,
 }
 
 /// `friction graspit "GraspIt! table" { metal, metal: 0.2  rubber, glass: 1.0 }`
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FrictionDecl {
+    /// The table's name.
     pub name: Ident,
+    /// The description string (its source).
     pub doc: Option<StrLit>,
+    /// The pairs, in source order.
     pub pairs: Vec<FrictionPair>,
+    /// The whole block.
     pub span: Span,
 }
 
+/// `metal, rubber: 1.0`: the friction coefficient of two materials (either order).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FrictionPair {
+    /// The first material.
     pub a: Ident,
+    /// The second material.
     pub b: Ident,
+    /// The static friction coefficient.
     pub mu: Expr,
+    /// The whole pair.
     pub span: Span,
 }
 
@@ -350,35 +447,70 @@ pub struct FrictionPair {
 /// ```
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct CaseDecl {
+    /// The case's title.
     pub name: StrLit,
     /// The problem: entity blocks and references, as in a `.grasp` file.
     pub entities: Vec<EntityDecl>,
+    /// What the run must show.
     pub expects: Vec<Expect>,
+    /// The whole block.
     pub span: Span,
 }
 
+/// One `expect` line of a case.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Expect {
+    /// What is expected.
     pub kind: ExpectKind,
+    /// The whole line.
     pub span: Span,
 }
 
+/// What an `expect` line checks.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum ExpectKind {
     /// `expect grasp cutkosky.medium_wrap`: the chosen grasp.
     Grasp(Path),
     /// `expect top 3 contains cutkosky.large_diameter`
-    TopK { k: (u32, Span), node: Path },
+    TopK {
+        /// How many of the ranked grasps to look at, and where it is written.
+        k: (u32, Span),
+        /// The grasp that must be among them.
+        node: Path,
+    },
     /// `expect fired long_prismatic_is_wrapped` / `expect not fired r`
-    Fired { rule: Ident, negated: bool },
+    Fired {
+        /// The rule.
+        rule: Ident,
+        /// `expect not fired`: the rule must not fire.
+        negated: bool,
+    },
     /// `expect belief cutkosky.medium_wrap in 0.5 .. 0.9`
-    Belief { node: Path, range: Expr },
+    Belief {
+        /// The grasp.
+        node: Path,
+        /// The range its belief must fall in.
+        range: Expr,
+    },
     /// `expect excluded cutkosky.precision` / `expect not excluded ...`
-    Excluded { node: Path, negated: bool },
+    Excluded {
+        /// The grasp.
+        node: Path,
+        /// `expect not excluded`: the grasp must stay possible.
+        negated: bool,
+    },
     /// `expect explanation mentions "object.length"`: the explanation of the choice.
-    Mentions { text: StrLit },
+    Mentions {
+        /// The text the explanation must contain.
+        text: StrLit,
+    },
     /// `expect why_not cutkosky.precision mentions "heavy_part"`
-    WhyNotMentions { node: Path, text: StrLit },
+    WhyNotMentions {
+        /// The grasp not chosen.
+        node: Path,
+        /// The text its why-not must contain.
+        text: StrLit,
+    },
     /// `expect fact object.shape_class == cylinder`: a fact after inference.
     Fact(Expr),
     /// `expect status no_grasp`: for problems that go through the planner.
@@ -388,9 +520,12 @@ pub enum ExpectKind {
 // ---------------------------------------------------------------------------------------------
 // Expressions
 
+/// An expression with its span.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Expr {
+    /// What it is.
     pub kind: ExprKind,
+    /// The whole expression.
     pub span: Span,
 }
 
@@ -417,15 +552,20 @@ impl Expr {
 /// One term of a unit: `m`, `s^2`; `exponent` is negative after `/`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct UnitTerm {
+    /// The unit symbol: `m`, `kg`, `%`.
     pub symbol: String,
+    /// Its power, negative after `/`: `s^2` in `m/s^2` is -2.
     pub exponent: i8,
+    /// Where the term is written.
     pub span: Span,
 }
 
 /// A unit as written: `mm`, `N*m`, `m/s^2`, `%`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct UnitExpr {
+    /// The factors, in source order.
     pub terms: Vec<UnitTerm>,
+    /// The whole unit.
     pub span: Span,
 }
 
@@ -482,31 +622,48 @@ pub fn literal_quantity(value: f64, unit: Option<&UnitExpr>) -> Result<Quantity,
     }
 }
 
+/// A prefix operator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub enum UnaryOp {
+    /// `-x`
     Neg,
+    /// `not x`
     Not,
 }
 
+/// An infix operator.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Hash, Serialize)]
 pub enum BinaryOp {
+    /// `or`
     Or,
+    /// `and`
     And,
+    /// `==`
     Eq,
+    /// `!=`
     Ne,
+    /// `<`
     Lt,
+    /// `<=`
     Le,
+    /// `>`
     Gt,
+    /// `>=`
     Ge,
     /// `x in [a, b]`, `x in 0 mm .. 85 mm`, `node in hand.realises`
     In,
+    /// `+`
     Add,
+    /// `-`
     Sub,
+    /// `*`
     Mul,
+    /// `/`
     Div,
 }
 
 impl BinaryOp {
+    /// The operator as written: `or`, `==`, `+`.
     pub fn symbol(self) -> &'static str {
         match self {
             BinaryOp::Or => "or",
@@ -547,19 +704,27 @@ impl BinaryOp {
 /// A call argument, positional or named: `face_pairs(object, max_width: 85 mm)`.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Arg {
+    /// The parameter's name when written `name: value`.
     pub name: Option<Ident>,
+    /// The argument.
     pub value: Expr,
+    /// The whole argument.
     pub span: Span,
 }
 
+/// The forms an expression takes.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum ExprKind {
     /// `350 g`, `0.5`, `75%`. `value` is as written (350, not 0.35); resolve with the unit table.
     Number {
+        /// The number as written.
         value: f64,
+        /// Its unit, if any.
         unit: Option<UnitExpr>,
     },
+    /// A string literal, escapes resolved.
     Str(String),
+    /// `true` or `false`.
     Bool(bool),
     /// A name or dotted name: `object.mass`, `cutkosky.precision`, `low`, `pairs`.
     Path(Path),
@@ -567,26 +732,39 @@ pub enum ExprKind {
     List(Vec<Expr>),
     /// `lo .. hi` (inclusive at both ends)
     Range {
+        /// The lower end.
         lo: Box<Expr>,
+        /// The upper end.
         hi: Box<Expr>,
     },
+    /// `-x`, `not x`
     Unary {
+        /// The operator.
         op: UnaryOp,
+        /// Its operand.
         expr: Box<Expr>,
     },
+    /// `a + b`, `x < y`, `p and q`
     Binary {
+        /// The operator.
         op: BinaryOp,
+        /// The left operand.
         lhs: Box<Expr>,
+        /// The right operand.
         rhs: Box<Expr>,
     },
     /// `atan(hand.friction)`, `face_pairs(object, max_width: hand.max_opening)`
     Call {
+        /// The function's name.
         func: Ident,
+        /// The arguments, in order.
         args: Vec<Arg>,
     },
     /// Member access on something that is not a plain path: `best(pairs).width`.
     Member {
+        /// The value whose field is read.
         base: Box<Expr>,
+        /// The field.
         field: Ident,
     },
     /// `known(task.lift)`: whether a fact is known; never itself unknown. Written like a call
@@ -595,7 +773,9 @@ pub enum ExprKind {
     /// `hand.palm[0]`, `f(x)[1]`, `[[1, 2]][0][1]`: the element of a list at a 0-based index
     /// (a dimensionless whole number). Out of range, negative or fractional, it is unknown.
     Index {
+        /// The list.
         base: Box<Expr>,
+        /// The 0-based index.
         index: Box<Expr>,
     },
 }
@@ -606,6 +786,7 @@ pub enum ExprKind {
 /// Resets every span in a tree to `Span::DUMMY` and drops comments, so that two trees can be
 /// compared for meaning (the formatter's "tree of output == tree of input" property).
 pub trait StripSpans {
+    /// Resets this node's spans, and those of everything under it.
     fn strip_spans(&mut self);
 }
 

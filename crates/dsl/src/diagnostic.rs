@@ -121,23 +121,31 @@ pub mod code {
     pub const BUILD_WARNING: &str = "W0900";
 }
 
+/// How serious a finding is.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum Severity {
+    /// The input is wrong: `check` fails, a file is not loaded.
     Error,
+    /// Worth fixing, but the input is usable.
     Warning,
 }
 
 /// A span in a file with a message; the primary label is where the caret goes.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Label {
+    /// The file.
     pub file: FileId,
+    /// The bytes it points at.
     pub span: Span,
+    /// The text beside the underline.
     pub message: String,
+    /// Whether this is where the caret goes (else a secondary `-` underline).
     pub primary: bool,
 }
 
 impl Label {
+    /// The label at the finding itself.
     pub fn primary(file: FileId, span: Span, message: impl Into<String>) -> Label {
         Label {
             file,
@@ -146,6 +154,7 @@ impl Label {
             primary: true,
         }
     }
+    /// A label for context ("this is a mass").
     pub fn secondary(file: FileId, span: Span, message: impl Into<String>) -> Label {
         Label {
             file,
@@ -159,19 +168,23 @@ impl Label {
 /// One finding.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Diagnostic {
+    /// Error or warning.
     pub severity: Severity,
     /// One of the constants in [`code`].
     pub code: &'static str,
+    /// The headline: `cannot compare a mass with a length`.
     pub message: String,
     /// The file the diagnostic is about when it has no label (a binary file); otherwise the file
     /// of the primary label.
     pub file: Option<FileId>,
+    /// Places in the files, the primary first or among them.
     pub labels: Vec<Label>,
     /// Extra lines: hints ("did you mean `mm`?") and explanations.
     pub notes: Vec<String>,
 }
 
 impl Diagnostic {
+    /// A finding with no label yet.
     pub fn new(severity: Severity, code: &'static str, message: impl Into<String>) -> Diagnostic {
         Diagnostic {
             severity,
@@ -182,9 +195,11 @@ impl Diagnostic {
             notes: Vec::new(),
         }
     }
+    /// An error with no label yet.
     pub fn error(code: &'static str, message: impl Into<String>) -> Diagnostic {
         Diagnostic::new(Severity::Error, code, message)
     }
+    /// A warning with no label yet.
     pub fn warning(code: &'static str, message: impl Into<String>) -> Diagnostic {
         Diagnostic::new(Severity::Warning, code, message)
     }
@@ -199,6 +214,7 @@ impl Diagnostic {
     ) -> Diagnostic {
         Diagnostic::new(severity, code, message).with_label(Label::primary(file, span, label))
     }
+    /// Adds a label; the first primary one decides the diagnostic's file.
     pub fn with_label(mut self, label: Label) -> Diagnostic {
         if self.file.is_none() && label.primary {
             self.file = Some(label.file);
@@ -206,6 +222,7 @@ impl Diagnostic {
         self.labels.push(label);
         self
     }
+    /// Adds a note line.
     pub fn with_note(mut self, note: impl Into<String>) -> Diagnostic {
         self.notes.push(note.into());
         self
@@ -217,10 +234,12 @@ impl Diagnostic {
             None => self,
         }
     }
+    /// Names the file when no label does (a binary file).
     pub fn with_file(mut self, file: FileId) -> Diagnostic {
         self.file = Some(file);
         self
     }
+    /// True for an error.
     pub fn is_error(&self) -> bool {
         self.severity == Severity::Error
     }

@@ -40,6 +40,7 @@ pub const ITEM_KEYWORDS: [&str; 10] = [
 /// name or a string.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub struct Boundary {
+    /// Byte offset of the keyword.
     pub pos: usize,
     /// Brace depth before the keyword.
     pub depth: usize,
@@ -50,7 +51,9 @@ pub struct Boundary {
 /// What the file-wide scan found.
 #[derive(Debug, Default)]
 pub struct Scan {
+    /// Every comment, in source order.
     pub comments: Vec<Comment>,
+    /// Where items may start, in source order.
     pub boundaries: Vec<Boundary>,
     /// An unterminated block comment (which swallows the rest of the file).
     pub unterminated_comment: Option<Span>,

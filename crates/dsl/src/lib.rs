@@ -8,6 +8,8 @@
 //! - [`source`]: files, line/column lookup, decoding of raw bytes;
 //! - [`workspace`]: the file-system side used by `prehensile check` and `prehensile fmt`.
 
+#![warn(missing_docs)]
+
 pub mod ast;
 mod builder;
 pub mod check;

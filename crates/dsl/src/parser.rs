@@ -21,7 +21,9 @@ use super::syntax_errors::syntax_error;
 /// parser found. The tree is usable for checking even when there are errors.
 #[derive(Clone, Debug)]
 pub struct Parsed {
+    /// The tree, with `Item::Error` for each item that failed.
     pub ast: SourceFile,
+    /// Every syntax error and warning, in source order.
     pub diagnostics: Vec<Diagnostic>,
 }
 

@@ -64,7 +64,9 @@ impl FileKind {
 /// One file's name and text, with its line starts computed once.
 #[derive(Clone, Debug)]
 pub struct SourceEntry {
+    /// The name diagnostics show: the path as given.
     pub name: String,
+    /// The text.
     pub text: String,
     line_starts: Vec<usize>,
 }
@@ -125,6 +127,7 @@ pub struct SourceMap {
 }
 
 impl SourceMap {
+    /// An empty map.
     pub fn new() -> SourceMap {
         SourceMap::default()
     }
@@ -136,6 +139,7 @@ impl SourceMap {
         id
     }
 
+    /// A file by its id.
     pub fn get(&self, id: FileId) -> Option<&SourceEntry> {
         self.files.get(id.0 as usize)
     }
@@ -160,10 +164,12 @@ impl SourceMap {
         (0..self.files.len()).map(|i| FileId(i as u32))
     }
 
+    /// How many files.
     pub fn len(&self) -> usize {
         self.files.len()
     }
 
+    /// True when no file is added.
     pub fn is_empty(&self) -> bool {
         self.files.is_empty()
     }
@@ -236,11 +242,20 @@ pub struct Decoded {
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum InputProblem {
     /// A NUL byte at this offset: a binary file.
-    Binary { offset: usize },
+    Binary {
+        /// Byte offset of the first NUL.
+        offset: usize,
+    },
     /// Invalid UTF-8 starting at this byte offset.
-    NotUtf8 { offset: usize },
+    NotUtf8 {
+        /// Byte offset of the first invalid byte.
+        offset: usize,
+    },
     /// Larger than [`MAX_FILE_BYTES`].
-    TooLarge { bytes: usize },
+    TooLarge {
+        /// The file's size in bytes.
+        bytes: usize,
+    },
 }
 
 /// Turns a file's bytes into text, refusing binary, non-UTF-8 and oversized input.

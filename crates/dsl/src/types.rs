@@ -7,21 +7,26 @@ use serde::Serialize;
 
 use units::Dim;
 
+/// A static type of the language.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub enum Ty {
     /// A number with this dimension (dimensionless for plain numbers and percentages).
     Quantity(Dim),
+    /// `true` or `false`.
     Bool,
     /// Any bare word: `low`, `cylinder`, `parallel_jaw`.
     Symbol,
     /// One of these symbols: `one_of(low, medium, high)`.
     OneOf(Vec<String>),
+    /// A string.
     Str,
     /// A taxonomy node: `cutkosky.precision`.
     Node,
     /// An entity of this kind (`object`, `hand`, `obstacle`, ...).
     Entity(String),
+    /// A list of elements of this type.
     List(Box<Ty>),
+    /// A range `lo .. hi` of this type.
     Range(Box<Ty>),
     /// A record with named fields, e.g. one face pair: `{width: length, angle: angle, ...}`.
     Record(Vec<(String, Ty)>),
@@ -63,18 +68,24 @@ impl std::fmt::Display for Ty {
 /// match by name.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ParamSig {
+    /// The parameter's name, as a named argument writes it.
     pub name: String,
+    /// Its type.
     pub ty: Ty,
+    /// Whether a call must give it.
     pub required: bool,
 }
 
 /// The signature of a builtin function callable from rules.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct BuiltinSig {
+    /// The function's name.
     pub name: String,
+    /// Its parameters, in order.
     pub params: Vec<ParamSig>,
     /// For `min(a, b, ...)`: any number of further positional arguments of this type.
     pub variadic: Option<Ty>,
+    /// The type of its result.
     pub returns: Ty,
     /// One line for `help` and the checker's hints.
     pub doc: String,

@@ -16,11 +16,18 @@ use super::source::{FileId, FileKind, SourceMap, decode};
 /// A path that could not be read: a usage or input error (exit 2), not a finding.
 #[derive(Debug, thiserror::Error)]
 pub enum WorkspaceError {
+    /// Nothing exists at the path.
     #[error("{}: no such file or folder", path.display())]
-    NotFound { path: PathBuf },
+    NotFound {
+        /// The path as given.
+        path: PathBuf,
+    },
+    /// Reading the path failed.
     #[error("{}: {source}", path.display())]
     Io {
+        /// The path as given.
         path: PathBuf,
+        /// What the system reported.
         source: std::io::Error,
     },
 }
@@ -106,8 +113,11 @@ fn walk(
 /// One file as read: its id in the map, and its tree unless its bytes were refused.
 #[derive(Debug)]
 pub struct LoadedFile {
+    /// The file's id in the source map.
     pub id: FileId,
+    /// The path as found.
     pub path: PathBuf,
+    /// Its kind, from the extension.
     pub kind: FileKind,
     /// `None` when the bytes were refused (binary, not UTF-8, too large).
     pub parsed: Option<Parsed>,
@@ -200,7 +210,9 @@ pub fn check_paths(
 /// already parsed the text (the knowledge base keeps its files' trees).
 #[derive(Clone, Copy, Debug)]
 pub struct ContextFile<'a> {
+    /// The name diagnostics show.
     pub name: &'a str,
+    /// The text.
     pub text: &'a str,
     /// The tree [`parse`] gives for `text`; `None` to have it parsed here.
     pub ast: Option<&'a SourceFile>,

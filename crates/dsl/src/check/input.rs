@@ -34,8 +34,10 @@ impl CheckEnv {
 /// One parsed file to check.
 #[derive(Clone, Copy, Debug)]
 pub struct CheckInput<'a> {
+    /// The file's id in the source map, for diagnostics.
     pub file: FileId,
     /// From the file's extension: decides which items are in place.
     pub kind: FileKind,
+    /// Its parsed tree.
     pub ast: &'a SourceFile,
 }

@@ -33,6 +33,7 @@ use super::diagnostic::{self, Diagnostic};
 pub struct Analysis {
     /// Sorted by file and position.
     pub diagnostics: Vec<Diagnostic>,
+    /// The declarations the files make, resolved.
     pub symbols: Symbols,
 }
 

@@ -17,20 +17,26 @@ use super::slot_types::slot_type;
 /// Where something was declared.
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 pub struct Site {
+    /// The file.
     pub file: FileId,
+    /// The declaration's name in it.
     pub span: Span,
 }
 
 /// One taxonomy node, resolved.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct NodeInfo {
+    /// `node` or `grasp`.
     pub keyword: NodeKeyword,
+    /// Its number (`#3`), if any.
     pub number: Option<u32>,
+    /// Its display label, if any.
     pub label: Option<String>,
     /// The parent's name; `None` for a root.
     pub parent: Option<String>,
     /// Children in declaration order.
     pub children: Vec<String>,
+    /// Where it is declared.
     pub site: Site,
     /// Declaration order across all the blocks of the taxonomy (for deterministic tie-breaks).
     pub order: usize,
@@ -39,7 +45,9 @@ pub struct NodeInfo {
 /// One taxonomy: every block with this name, merged.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct TaxonomyInfo {
+    /// Every node, by name.
     pub nodes: BTreeMap<String, NodeInfo>,
+    /// Node names by number.
     pub by_number: BTreeMap<u32, String>,
     /// Roots in declaration order.
     pub roots: Vec<String>,
@@ -83,8 +91,11 @@ impl TaxonomyInfo {
 /// A slot of an entity kind.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SlotInfo {
+    /// The slot's type.
     pub ty: Ty,
+    /// Where it is declared (or first derived).
     pub site: Site,
+    /// What it means, from its `slots` block.
     pub doc: Option<String>,
     /// The rules whose `derive` sets this slot (sorted).
     pub derived_by: Vec<String>,
@@ -95,10 +106,13 @@ pub struct SlotInfo {
 /// The resolved declarations of a checked set of files.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Symbols {
+    /// Every taxonomy, by name.
     pub taxonomies: BTreeMap<String, TaxonomyInfo>,
+    /// Where each rule is declared, by name.
     pub rules: BTreeMap<String, Site>,
     /// Hands defined in fact libraries (any file that is not a problem or a case).
     pub hands: BTreeMap<String, Site>,
+    /// Materials defined in fact libraries.
     pub materials: BTreeMap<String, Site>,
     /// Slot schemas by entity kind (`object`, `task`, `hand`, `obstacle`, ...).
     pub slots: BTreeMap<String, BTreeMap<String, SlotInfo>>,
