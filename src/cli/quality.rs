@@ -1,5 +1,5 @@
 //! `prehensile quality`: grasp quality of given contacts, JSON in and JSON out (the format is
-//! documented in `prehensile::mechanics::io` and in `--help`).
+//! documented in `prehensile::mechanics::quality_json` and in `--help`).
 
 use std::io::Read;
 use std::path::PathBuf;
@@ -7,7 +7,7 @@ use std::path::PathBuf;
 use clap::Args;
 
 use super::Outcome;
-use crate::mechanics::io::evaluate_json_with;
+use crate::mechanics::quality_json::evaluate_json_with;
 use crate::mechanics::robust::{MAX_SAMPLES, RobustParams, SEED};
 
 const FORMAT: &str = "\

@@ -26,7 +26,7 @@
 //!   that [`epa::hull`] expands.
 //! - [`robust`]: the probability of force closure under contact-pose and friction noise (Monte
 //!   Carlo, fixed seed), Dex-Net's robust force closure and robust epsilon.
-//! - [`io`]: the JSON of `prehensile quality`.
+//! - [`quality_json`]: the JSON of `prehensile quality`.
 //!
 //! Units: SI (metres, newtons, kilograms) wherever a quantity has them; angles in radians.
 //! Every fallible entry point returns [`MechanicsError`] naming the contact and field; no input
@@ -40,7 +40,7 @@ pub mod epa;
 pub mod error;
 pub mod force_angle;
 pub mod graspability;
-pub mod io;
+pub mod quality_json;
 mod linalg;
 pub mod minnorm;
 pub mod quality;
