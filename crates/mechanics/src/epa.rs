@@ -30,7 +30,7 @@ use std::collections::BinaryHeap;
 use nalgebra::{SMatrix, SVector};
 
 use super::linalg::solve_fixed;
-use super::support::Support;
+use super::support_function::SupportFunction;
 
 /// Vertex and facet ids are `u32`: a slimmer facet record is faster to move and compare.
 type Id = u32;
@@ -202,7 +202,7 @@ fn mix2(x: Id) -> u64 {
 const BROKEN: &str = "lost facet adjacency";
 
 /// Runs the expanding polytope on `body` (see the module doc).
-pub fn expand<const D: usize, S: Support<D>>(
+pub fn expand<const D: usize, S: SupportFunction<D>>(
     body: &S,
     goal: Goal,
     settings: &EpaSettings,
@@ -331,7 +331,7 @@ pub enum HullOutcome<const D: usize> {
 /// nearest: every facet is queued (no upper bound prunes them), a confirmed facet leaves the
 /// queue, and the run ends when the queue is empty. The origin need not be inside. Caps: support
 /// queries at most `max_iterations + max_facets`, facets at most `max_facets`.
-pub fn hull<const D: usize, S: Support<D>>(body: &S, settings: &EpaSettings) -> HullOutcome<D> {
+pub fn hull<const D: usize, S: SupportFunction<D>>(body: &S, settings: &EpaSettings) -> HullOutcome<D> {
     let scale = body.scale();
     if !(scale.is_finite() && scale > 0.0) || D == 0 {
         return HullOutcome::Degenerate { iterations: 0 };
@@ -405,7 +405,7 @@ fn unit<const D: usize>(k: usize) -> SVector<f64, D> {
 
 /// `D + 1` support points spanning the body and the least support value met (all in unit
 /// directions, so it bounds epsilon from above), or `None` if the body is flat within `tol`.
-fn initial_simplex<const D: usize, S: Support<D>>(
+fn initial_simplex<const D: usize, S: SupportFunction<D>>(
     body: &S,
     tol: f64,
 ) -> Option<(Vec<SVector<f64, D>>, f64)> {
@@ -786,7 +786,7 @@ impl<const D: usize> Polytope<D> {
 #[cfg(test)]
 mod tests {
     use super::*;
-    use crate::support::ConvexHullSupport;
+    use crate::support_function::ConvexHullSupport;
     use nalgebra::{Vector2, Vector3};
 
     #[test]

@@ -10,7 +10,7 @@
 //! - [`mod@quality`]: [`quality()`] / [`quality_planar()`]
 //!   give rank, force closure, epsilon (L1, L-infinity) and the distance to the hull;
 //!   [`is_force_closure`](quality::is_force_closure) and [`epsilon`](quality::epsilon) are the
-//!   fast paths. Built on [`support`] (support functions), [`epa`] (expanding polytope) and
+//!   fast paths. Built on [`support_function`] (support functions), [`epa`] (expanding polytope) and
 //!   [`minnorm`] (Wolfe's nearest point).
 //! - [`closure`]: Nguyen's two-finger test, and a linear-programme force-closure check.
 //! - [`graspability`]: the seed's face-pair limit `|psi| <= 2 atan mu`, least friction.
@@ -48,7 +48,7 @@ pub mod regrasp;
 pub mod robust;
 pub mod slip;
 pub mod stability;
-pub mod support;
+pub mod support_function;
 pub mod volume;
 pub mod wrench;
 

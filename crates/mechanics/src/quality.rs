@@ -8,7 +8,7 @@
 //!    (the origin strictly inside) and `epsilon_l1`, the distance from the origin to the nearest
 //!    facet.
 //! 3. The same solver on the L-infinity set, whose support function is separable over contacts
-//!    ([`support`](super::support)), gives `epsilon_linf`.
+//!    ([`support_function`](super::support_function)), gives `epsilon_linf`.
 //! 4. Not force-closure: Wolfe's min-norm point ([`minnorm`](super::minnorm)) gives the distance
 //!    from the origin to the L1 hull (0 when the origin is on its boundary).
 //!
@@ -24,7 +24,7 @@ use super::epa::{EpaOutcome, EpaSettings, Goal, expand};
 use super::error::MechanicsError;
 use super::linalg::{canonical_sign, rank, weakest_direction};
 use super::minnorm::min_norm_point;
-use super::support::{ConvexHullSupport, MinkowskiSupport};
+use super::support_function::{ConvexHullSupport, MinkowskiSupport};
 use super::wrench::{
     PlanarQualityParams, QualityParams, WrenchSet, planar_wrenches, primitive_wrenches,
 };
@@ -92,7 +92,7 @@ pub fn analyse<const D: usize>(set: &WrenchSet<D>) -> QualityReport {
     let settings = EpaSettings::default();
     let l1 = ConvexHullSupport::new(ws);
     let scale = {
-        use super::support::Support;
+        use super::support_function::SupportFunction;
         l1.scale()
     };
     let tol_in = settings.closure_tol * scale;
@@ -216,7 +216,7 @@ pub fn epsilon<const D: usize>(set: &WrenchSet<D>, norm: Norm) -> f64 {
     let settings = EpaSettings::default();
     let l1 = ConvexHullSupport::new(set.wrenches());
     let tol_in = settings.closure_tol * {
-        use super::support::Support;
+        use super::support_function::SupportFunction;
         l1.scale()
     };
     let outcome = match norm {
@@ -243,7 +243,7 @@ pub fn is_force_closure<const D: usize>(set: &WrenchSet<D>) -> bool {
     match expand(&l1, Goal::Containment, &settings) {
         EpaOutcome::Interior { lower, .. } => {
             let tol_in = settings.closure_tol * {
-                use super::support::Support;
+                use super::support_function::SupportFunction;
                 l1.scale()
             };
             lower > tol_in

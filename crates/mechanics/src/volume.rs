@@ -18,7 +18,7 @@ use nalgebra::{SMatrix, SVector};
 use serde::Serialize;
 
 use super::epa::{EpaSettings, HullOutcome, hull};
-use super::support::ConvexHullSupport;
+use super::support_function::ConvexHullSupport;
 use super::wrench::WrenchSet;
 
 /// The volume of a wrench hull and how it was found.

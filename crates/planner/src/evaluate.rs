@@ -32,7 +32,7 @@ use mechanics::slip::{
     Load, PadPressure, RotationalGrip, TranslationalGrip, Twist, rotational_grip,
     translational_grip, twist,
 };
-use mechanics::support::{ConvexHullSupport, Support};
+use mechanics::support_function::{ConvexHullSupport, SupportFunction};
 use mechanics::wrench::primitive_wrenches;
 use mechanics::{Contact, ContactModel, QualityParams, QualityReport, quality};
 

@@ -13,7 +13,7 @@ use nalgebra::SVector;
 use super::wrench::WrenchSet;
 
 /// A convex body known through its support function.
-pub trait Support<const D: usize> {
+pub trait SupportFunction<const D: usize> {
     /// A support point `s` in direction `u` and the value `h(u) = u . s`.
     fn support(&self, u: &SVector<f64, D>) -> (SVector<f64, D>, f64);
     /// A length that bounds the body (tolerances are relative to it).
@@ -34,7 +34,7 @@ impl<'a, const D: usize> ConvexHullSupport<'a, D> {
     }
 }
 
-impl<const D: usize> Support<D> for ConvexHullSupport<'_, D> {
+impl<const D: usize> SupportFunction<D> for ConvexHullSupport<'_, D> {
     fn support(&self, u: &SVector<f64, D>) -> (SVector<f64, D>, f64) {
         let mut best = SVector::<f64, D>::zeros();
         let mut h = f64::NEG_INFINITY;
@@ -70,7 +70,7 @@ impl<'a, const D: usize> MinkowskiSupport<'a, D> {
     }
 }
 
-impl<const D: usize> Support<D> for MinkowskiSupport<'_, D> {
+impl<const D: usize> SupportFunction<D> for MinkowskiSupport<'_, D> {
     fn support(&self, u: &SVector<f64, D>) -> (SVector<f64, D>, f64) {
         let mut s = SVector::<f64, D>::zeros();
         let mut h = 0.0;
