@@ -20,7 +20,7 @@ INPUT (a grasp object, or a list of them; a list gives a list out):
   normalised). \"tangent\" is optional. Two-component points and normals make a planar grasp
   (wrenches (fx, fy, tz), exact two-edge cones).
 
-THIRD FINGER (the seed's figures 8-9; planar two-contact grasps only):
+THIRD FINGER (Thapa's figures 8-9; planar two-contact grasps only):
   add \"third_finger\": {\"candidates\": [{\"point\": [x,y], \"normal\": [x,y]}, ...],
                        \"mu\": <the grasp's mu>, \"external\": {\"force\": [fx,fy], \"torque\": t}}
   and the answer gains \"third_finger\": squeeze_holds, feasible_locations (the candidates where

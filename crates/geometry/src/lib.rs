@@ -3,7 +3,8 @@
 //! queries. The only module that uses parry; its glam types never leave this module. Units are SI
 //! (metres, kilograms, radians); points and vectors are nalgebra's, in the model's frame.
 //!
-//! The planner's path through it (the seed's gripping-position strategy):
+//! The planner's path through it (the gripping-position strategy of Bhola Thapa, "Automatic
+//! Grasping Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid Object"):
 //! 1. [`ObjectModel::from_primitive`] or [`ObjectModel::from_mesh_file`] (warnings on the model),
 //!    then [`ObjectModel::facts`] for the rules (class, score, dimensions, mass, ...).
 //! 2. Step 1.1: [`ObjectModel::face_pairs`] (flat faces, [`FacePairParams::for_gripper`] gives

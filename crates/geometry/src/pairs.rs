@@ -1,6 +1,7 @@
-//! Face pairs (the seed's step 1.1): nearly parallel, opposite facets whose separation fits the
-//! hand's opening and whose outlines overlap, and the grip point on a pair closest to the centre
-//! of mass (step 1.3).
+//! Face pairs (step 1.1 of Bhola Thapa, "Automatic Grasping Techniques Used in Robot or
+//! Automatic Machine to Grasp Intricate Solid Object"): nearly parallel, opposite facets whose
+//! separation fits the hand's opening and whose outlines overlap, and the grip point on a pair
+//! closest to the centre of mass (step 1.3).
 //!
 //! For facets a and b (a before b in the facet list) the angle psi between n_a and -n_b must not
 //! exceed `max_angle` (for a stable two-finger grip, 2 atan mu: the caller passes it). The closing
@@ -218,7 +219,7 @@ impl MidPlane {
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, serde::Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum PairRejection {
-    /// psi exceeds `max_angle` (for a gripper, 2 atan mu: the seed's graspability).
+    /// psi exceeds `max_angle` (for a gripper, 2 atan mu: Thapa's graspability).
     FrictionCone,
     /// Farther apart than `max_width`.
     TooWide,

@@ -1,9 +1,9 @@
 //! Friction cones, exact and linearised.
 //!
 //! Exact Coulomb cone at a contact with unit inward normal `n`: `|f_t| <= mu f_n`, half-angle
-//! `phi = atan mu`. Linearised with `m` edges (DOMAIN.md section 3, the Ferrari-Canny and Dex-Net
-//! convention): `f_j = n + mu (cos(2 pi j / m) t1 + sin(2 pi j / m) t2)`, `j = 0..m`, with
-//! `t2 = n x t1`. Edges are not normalised: each has unit normal component, so a convex
+//! `phi = atan mu`. Linearised with `m` edges (the convention of Ferrari and Canny, "Planning
+//! Optimal Grasps", and of Dex-Net):
+//! `f_j = n + mu (cos(2 pi j / m) t1 + sin(2 pi j / m) t2)`, `j = 0..m`, with `t2 = n x t1`. Edges are not normalised: each has unit normal component, so a convex
 //! combination of edges carries unit normal force. The polygon of edges is inscribed in the
 //! exact cone (an inner approximation).
 //!

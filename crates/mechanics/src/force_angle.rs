@@ -1,4 +1,6 @@
-//! Fearing's force angles and their evolution as the object turns (the seed's figures 6-7).
+//! Fearing's force angles and their evolution as the object turns (figures 6-7 of Bhola Thapa,
+//! "Automatic Grasping Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid
+//! Object").
 //!
 //! Model: two fingers squeeze along a fixed line (the grip axis) on two faces of a planar part
 //! whose planes meet at the vertex angle `psi`. The force angle `alpha_i` is the angle from face
@@ -16,7 +18,7 @@
 //! about the other contact in the sense that brings the force back, i.e. counter-clockwise
 //! (`beta` grows) when the offending angle is positive. With both fingers out, the one with the
 //! larger excess over `phi` decides; when `|psi| > 2 phi` turning one force in pushes the other
-//! out, so the part keeps rolling (the seed's figure 7).
+//! out, so the part keeps rolling (Thapa's figure 7).
 
 use nalgebra::{Point2, Vector2};
 use serde::Serialize;

@@ -1,4 +1,5 @@
-//! The seed's graspability of a face pair (Fearing 1986, as the seed states it).
+//! The graspability of a face pair (Fearing 1986, as Bhola Thapa states it in "Automatic
+//! Grasping Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid Object").
 //!
 //! Two fingers squeeze along one line on two faces whose planes meet at the vertex angle `psi`
 //! (`psi = 0` for parallel faces). The force angles (each finger force against its face normal,
@@ -9,7 +10,7 @@
 //! `mu <= 1`.
 //!
 //! The boundary `|psi| = 2 atan mu` counts as holding (forces on the cone edges: equilibrium,
-//! with no margin). The seed writes the condition strictly, but also says the least friction
+//! with no margin). Thapa writes the condition strictly, but also says the least friction
 //! `tan(|psi| / 2)` holds and that parallel faces hold without friction, which a strict test
 //! would deny at `psi = 0, mu = 0`. Callers that need a margin read [`Graspability::margin`].
 

@@ -5,15 +5,17 @@
 //! Map:
 //! - [`contact`]: [`Contact`], [`PlanarContact`], [`ContactModel`] (frictionless, hard, soft
 //!   with the elliptic torsion model), default tangents.
-//! - [`cone`], [`wrench`]: linearised cones (DOMAIN.md edges) and primitive wrenches
+//! - [`cone`], [`wrench`]: linearised cones (Ferrari and Canny's edges) and primitive wrenches
 //!   `[f; lambda (p - c) x f]`, in 6-D (spatial) or 3-D (planar) wrench spaces.
 //! - [`mod@quality`]: [`quality()`] / [`quality_planar()`]
 //!   give rank, force closure, epsilon (L1, L-infinity) and the distance to the hull;
 //!   [`is_force_closure`](quality::is_force_closure) and [`epsilon`](quality::epsilon) are the
-//!   fast paths. Built on [`support_function`] (support functions), [`epa`] (expanding polytope) and
-//!   [`minnorm`] (Wolfe's nearest point).
+//!   fast paths. Built on [`support_function`] (support functions), [`epa`] (expanding
+//!   polytope) and [`minnorm`] (Wolfe's nearest point).
 //! - [`closure`]: Nguyen's two-finger test, and a linear-programme force-closure check.
-//! - [`graspability`]: the seed's face-pair limit `|psi| <= 2 atan mu`, least friction.
+//! - [`graspability`]: the face-pair limit `|psi| <= 2 atan mu` of Bhola Thapa, "Automatic
+//!   Grasping Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid Object",
+//!   and the least friction.
 //! - [`force_angle`]: Fearing's force angles as the part turns, stick/slip, stable window.
 //! - [`slip`]: grip force against translational and rotational slip; the twisting measure.
 //! - [`distribution`]: contact forces against an external wrench: optimal SOCP (clarabel) and

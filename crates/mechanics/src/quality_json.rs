@@ -77,7 +77,7 @@ pub enum GraspRequest {
     },
 }
 
-/// The seed's third finger (figures 8-9) for a planar two-finger grip: candidate locations,
+/// Thapa's third finger (figures 8-9) for a planar two-finger grip: candidate locations,
 /// their friction, and an optional external wrench on the part.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ThirdFingerRequest {

@@ -1,4 +1,5 @@
-//! Third-finger regrasp of a planar part (the seed's figures 8-9).
+//! Third-finger regrasp of a planar part (figures 8-9 of Bhola Thapa, "Automatic Grasping
+//! Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid Object").
 //!
 //! Two fingers at `p1`, `p2` (inward normals `n1`, `n2`) squeeze along the line joining them;
 //! when that line leaves either friction cone the pair alone cannot hold the part. A third

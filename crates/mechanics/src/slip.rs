@@ -1,4 +1,6 @@
-//! Grip force against slip: translation, rotation and twisting (the seed's three slip modes).
+//! Grip force against slip: translation, rotation and twisting (the three slip modes of Bhola
+//! Thapa, "Automatic Grasping Techniques Used in Robot or Automatic Machine to Grasp Intricate
+//! Solid Object").
 //!
 //! - **Translational slip** (parallel jaw, `n` friction faces sharing the load): each jaw must
 //!   squeeze with `F >= m (g + a) S / (n mu)`. Vendor guides quote the *total* force

@@ -1,5 +1,6 @@
-//! Fearing's three conditions of a stable grasp (Fearing 1986, as the seed paper states them),
-//! each checked with its figure, for a grip commanded to squeeze with a given force:
+//! Fearing's three conditions of a stable grasp (Fearing 1986, as Bhola Thapa's "Automatic
+//! Grasping Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid Object" states
+//! them), each checked with its figure, for a grip commanded to squeeze with a given force:
 //!
 //! 1. **equilibrium**: the net force and moment on the object of the contact forces and the load
 //!    are zero. The forces are Kumar & Waldron's at the commanded squeeze
