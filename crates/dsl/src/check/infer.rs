@@ -844,6 +844,11 @@ impl<'a> Infer<'a> {
             return;
         }
         let what = slot.map_or_else(|| "the value".to_string(), |s| format!("`{s}`"));
+        self.not_one_of(values, sym, span, &what);
+    }
+
+    /// Reports `sym` as none of `values`, the possible values of `what`.
+    fn not_one_of(&mut self, values: &[String], sym: &str, span: Span, what: &str) {
         let d = Diagnostic::at(
             Severity::Error,
             code::NOT_ONE_OF,
@@ -1140,17 +1145,7 @@ impl<'a> Infer<'a> {
     pub fn fits(&mut self, want: &Ty, got: &Inferred, span: Span, what: &str) {
         if let (Ty::OneOf(values), Some(sym)) = (want, &got.symbol) {
             if !values.iter().any(|v| v == sym) {
-                let d = Diagnostic::at(
-                    Severity::Error,
-                    code::NOT_ONE_OF,
-                    self.file,
-                    span,
-                    format!("`{sym}` is not a possible value of {what}"),
-                    "not one of its values",
-                )
-                .with_opt_note(did_you_mean(sym, values.iter().map(String::as_str)))
-                .with_note(format!("its values are {}", values.join(", ")));
-                self.push(d);
+                self.not_one_of(values, sym, span, what);
             }
             return;
         }
