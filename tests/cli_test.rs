@@ -73,3 +73,35 @@ fn unreadable_path_exits_2() {
     let o = test(&["tests/data/kb/cases/none_such.case"]);
     assert_eq!(o.status.code(), Some(2));
 }
+
+#[test]
+fn a_case_that_does_not_check_is_reported_and_not_run() {
+    // The engine compiles only checked expressions: a case with a checker error fails with the
+    // checker's diagnostic, and the file's other cases still run.
+    let dir = tempfile::tempdir().expect("a temporary folder");
+    let path = dir.path().join("typo.case");
+    let text = r#"case "a typo in a builtin" {
+  object marble { shape sphere(diameter: 16 mm)  mass 5 g  material metal }
+  task place { force: low  dexterity: 50%  sensitivity: 50% }
+  hand jaw
+  expect fact atna(1) > 0
+}
+
+case "marble in the jaw" {
+  object marble { shape sphere(diameter: 16 mm)  mass 5 g  material metal }
+  task place { force: low  dexterity: 50%  sensitivity: 50% }
+  hand jaw
+  expect grasp mini.thumb_index
+}
+"#;
+    std::fs::write(&path, text).expect("the case file is written");
+    let file = path.to_string_lossy().into_owned();
+    let o = test(&["--kb", "tests/data/kb/mini", &file]);
+    let out = stdout(&o);
+    assert_eq!(o.status.code(), Some(1), "{out}");
+    assert_eq!(out.lines().last(), Some("1 passed, 1 failed"), "{out}");
+    assert!(out.contains("FAIL error[E0104]"), "{out}");
+    assert!(out.contains("atna"), "{out}");
+    assert!(out.contains("did you mean `atan`?"), "{out}");
+    assert!(!out.contains("internal error"), "{out}");
+}

@@ -37,7 +37,9 @@ fn main() {
         collect(&root.join(dir), exts, &mut files);
     }
     files.sort();
-    let mut src = String::from("pub static FILES: &[(&str, &str)] = &[\n");
+    let mut src = String::from(
+        "/// The shipped files as (path relative to the repository, text), sorted by path.\npub static FILES: &[(&str, &str)] = &[\n",
+    );
     for f in &files {
         let rel = f.strip_prefix(&root).expect("collected under the root");
         let rel = rel.to_string_lossy().replace('\\', "/");

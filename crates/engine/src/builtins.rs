@@ -23,12 +23,14 @@ pub trait FactSource {
 pub struct CallContext<'a> {
     /// Set by the layer above the engine (the problem), for solver builtins to downcast.
     pub ext: &'a dyn Any,
+    /// The facts of working memory, for builtins that read facts beyond their arguments.
     pub facts: &'a dyn FactSource,
 }
 
 /// The evaluated arguments of one call, one slot per declared parameter, plus variadic extras.
 #[derive(Clone, Debug)]
 pub struct Args<'a> {
+    /// The builtin's signature, which names the parameters.
     pub sig: &'a BuiltinSig,
     /// `params[i]` is the value of `sig.params[i]`, or `None` if it was not given.
     pub params: &'a [Option<Value>],
@@ -86,8 +88,15 @@ pub enum BuiltinError {
     #[error("not known: {0}")]
     Unknown(String),
     #[error("argument `{param}`: {message}")]
-    BadArgument { param: String, message: String },
+    /// An argument is not what the builtin accepts.
+    BadArgument {
+        /// The parameter's name.
+        param: String,
+        /// What is wrong with it.
+        message: String,
+    },
     #[error("{0}")]
+    /// The builtin failed for another reason (the message says why).
     Failed(String),
 }
 
@@ -113,6 +122,7 @@ pub struct FnBuiltin {
 }
 
 impl FnBuiltin {
+    /// A builtin with this signature, computed by `f`.
     pub fn new(
         sig: BuiltinSig,
         f: impl Fn(&Args<'_>, &CallContext<'_>) -> Result<Value, BuiltinError> + Send + Sync + 'static,
@@ -177,6 +187,7 @@ impl Registry {
         self.map.insert(name, Arc::new(builtin));
     }
 
+    /// The builtin registered under `name`.
     pub fn get(&self, name: &str) -> Option<&Arc<dyn Builtin>> {
         self.map.get(name)
     }

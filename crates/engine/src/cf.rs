@@ -57,6 +57,7 @@ pub struct Belief {
 }
 
 impl Belief {
+    /// No evidence either way: belief 0.
     pub const NONE: Belief = Belief {
         positive: 0.0,
         negative: 0.0,

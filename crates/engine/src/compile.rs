@@ -2,55 +2,31 @@
 //! paths resolved to facts, locals, taxonomy nodes or symbols; units resolved to SI; builtin calls
 //! bound to the registry with arguments in parameter order; and, for each rule, the
 //! (entity, slot) pairs its conditions read, which index the rule for incremental matching.
+//!
+//! The input is checked first (`dsl::check`: names, units, arities, certainty-factor ranges,
+//! duplicates), so the compiler trusts it: it reports only what it cannot lower at all, as an
+//! internal error ([`code::BUILD`]) that means the checker let something through.
 
-use std::collections::{BTreeSet, HashMap};
-
-use super::hash::FxMap;
-use std::fmt;
+use std::collections::BTreeSet;
 use std::sync::Arc;
 
-use dsl::ast::{Action, BinaryOp, Condition, Expr, ExprKind, Path, RuleDecl, Span, UnaryOp};
-use taxonomy::{NodeId, Taxonomies};
-use units::{Quantity, resolve_unit};
+use dsl::ast::{
+    Action, BinaryOp, Condition, Expr, ExprKind, Path, RuleDecl, Span, UnaryOp, literal_quantity,
+};
+use dsl::diagnostic::{Diagnostic, Label, code};
+use dsl::source::FileId;
+use taxonomy::Taxonomies;
+use units::Quantity;
 
-use super::builtins::{Builtin, Registry};
+use super::builtins::Registry;
+use super::hash::FxMap;
+use super::ir::{
+    ActionKind, ArithOp, BuiltinHandle, CAction, CCondition, CExpr, CmpOp, CompiledExpr, CondKind,
+    Interner, NodeTarget, NotePart, Program, ReadKey, Rule, SlotRef, Sym, TaxNames,
+};
 use super::text::expr_text;
-use super::value::{LineIndex, Location, Name, NodeRef, Value};
-
-/// An interned entity-kind or slot name.
-pub(crate) type Sym = u32;
-
-/// Interns names to dense ids.
-#[derive(Clone, Debug, Default)]
-pub(crate) struct Interner {
-    map: FxMap<Name, Sym>,
-    names: Vec<Name>,
-}
-
-impl Interner {
-    pub(crate) fn intern(&mut self, name: &str) -> Sym {
-        if let Some(s) = self.map.get(name) {
-            return *s;
-        }
-        let id = Sym::try_from(self.names.len()).unwrap_or(Sym::MAX);
-        let n = Name::from(name);
-        self.map.insert(n.clone(), id);
-        self.names.push(n);
-        id
-    }
-
-    pub(crate) fn get(&self, name: &str) -> Option<Sym> {
-        self.map.get(name).copied()
-    }
-
-    pub(crate) fn name(&self, sym: Sym) -> Option<&Name> {
-        self.names.get(sym as usize)
-    }
-
-    pub(crate) fn len(&self) -> usize {
-        self.names.len()
-    }
-}
+use super::trace::{Evidence, RuleInfo};
+use super::value::{LineIndex, Name, NodeRef, Value};
 
 /// The entity kinds that always exist as single entities.
 pub const SINGLETON_KINDS: &[&str] = &["object", "task", "hand", "scene", "planner"];
@@ -58,320 +34,30 @@ pub const SINGLETON_KINDS: &[&str] = &["object", "task", "hand", "scene", "plann
 /// The entity kinds that may have many entities (reached with `exists`).
 pub const PLURAL_KINDS: &[&str] = &["obstacle", "material"];
 
-/// A compile error, located in its file.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{message}")]
-pub struct CompileError {
-    pub file: String,
-    pub span: Span,
-    pub location: Location,
-    pub message: String,
-}
-
-/// A slot as compiled: its interned id when the program knows it, and its name.
-#[derive(Clone, Debug)]
-pub(crate) struct SlotRef {
-    pub sym: Option<Sym>,
-    pub name: Name,
-}
-
-/// A handle on a registered builtin.
-#[derive(Clone)]
-pub(crate) struct BuiltinHandle(pub Arc<dyn Builtin>);
-
-impl fmt::Debug for BuiltinHandle {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        write!(f, "builtin {}", self.0.signature().name)
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum CmpOp {
-    Eq,
-    Ne,
-    Lt,
-    Le,
-    Gt,
-    Ge,
-}
-
-impl CmpOp {
-    pub(crate) fn symbol(self) -> &'static str {
-        match self {
-            CmpOp::Eq => "==",
-            CmpOp::Ne => "!=",
-            CmpOp::Lt => "<",
-            CmpOp::Le => "<=",
-            CmpOp::Gt => ">",
-            CmpOp::Ge => ">=",
-        }
-    }
-}
-
-#[derive(Clone, Copy, Debug, PartialEq, Eq)]
-pub(crate) enum ArithOp {
-    Add,
-    Sub,
-    Mul,
-    Div,
-}
-
-/// A compiled expression.
-#[derive(Clone, Debug)]
-pub(crate) enum CExpr {
-    Const(Value),
-    /// `object.mass`: a fact of a single entity.
-    Fact {
-        entity: u32,
-        slot: SlotRef,
-        text: Name,
-    },
-    /// `object` used as a value (an argument to a builtin).
-    Entity(u32),
-    Local(u32),
-    /// `o.height` (entity slot) or `best(pairs).width` (record field, or range `lo` / `hi`).
-    Member {
-        base: Box<CExpr>,
-        field: SlotRef,
-        text: Name,
-    },
-    List(Vec<CExpr>),
-    Range(Box<CExpr>, Box<CExpr>),
-    Neg(Box<CExpr>),
-    Not(Box<CExpr>),
-    And(Box<CExpr>, Box<CExpr>),
-    Or(Box<CExpr>, Box<CExpr>),
-    Cmp {
-        op: CmpOp,
-        lhs: Box<CExpr>,
-        rhs: Box<CExpr>,
-        lhs_text: Name,
-        rhs_text: Name,
-    },
-    In {
-        lhs: Box<CExpr>,
-        rhs: Box<CExpr>,
-        lhs_text: Name,
-        rhs_text: Name,
-    },
-    Arith {
-        op: ArithOp,
-        lhs: Box<CExpr>,
-        rhs: Box<CExpr>,
-    },
-    Call {
-        builtin: BuiltinHandle,
-        params: Vec<Option<CExpr>>,
-        rest: Vec<CExpr>,
-        /// The parameter name of each given argument, for the trace.
-        text: Name,
-    },
-    /// `known(task.lift)`: true when the fact (a `Fact` or an entity's `Member`) is known.
-    Known {
-        fact: Box<CExpr>,
-        text: Name,
-    },
-    /// `hand.palm[0]`: a list's item; unknown when the index is not one of its positions.
-    Index {
-        base: Box<CExpr>,
-        index: Box<CExpr>,
-        text: Name,
-    },
-}
-
-/// What a rule's conditions read, for the index: a change to a matching fact re-evaluates it.
-#[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
-pub(crate) enum ReadKey {
-    /// One slot of one single entity.
-    Slot(u32, Sym),
-    /// One slot of every entity of a kind (read through an `exists` binding).
-    KindSlot(Name, Sym),
-    /// Any slot of one entity (the entity was passed to a builtin).
-    Entity(u32),
-    /// Any slot of any entity of a kind.
-    Kind(Name),
-}
-
-#[derive(Clone, Debug)]
-pub(crate) enum CondKind {
-    Test(CExpr),
-    Bind {
-        local: u32,
-        value: CExpr,
-    },
-    Exists {
-        negated: bool,
-        kind: Name,
-        local: u32,
-        filter: Option<CExpr>,
-        filter_text: Option<Name>,
-    },
-}
-
-#[derive(Clone, Debug)]
-pub(crate) struct CCondition {
-    pub kind: CondKind,
-    pub text: Name,
-    pub location: Location,
-}
-
-/// A taxonomy node named by an action.
-#[derive(Clone, Debug)]
-pub(crate) struct NodeTarget {
-    pub id: NodeId,
-    pub node: NodeRef,
-}
-
-#[derive(Clone, Debug)]
-pub(crate) enum NotePart {
-    Text(String),
-    Expr(CExpr),
-}
-
-#[derive(Clone, Debug)]
-pub(crate) enum ActionKind {
-    Derive {
-        entity: u32,
-        slot: Sym,
-        target: Name,
-        value: CExpr,
-    },
-    Set {
-        slot: Sym,
-        target: Name,
-        value: CExpr,
-    },
-    Suggest {
-        target: NodeTarget,
-        cf: CExpr,
-    },
-    RuleOut {
-        target: NodeTarget,
-    },
-    Note {
-        parts: Vec<NotePart>,
-    },
-}
-
-#[derive(Clone, Debug)]
-pub(crate) struct CAction {
-    pub kind: ActionKind,
-    pub text: Name,
-}
-
-/// Evidence a rule may give, known before it runs (for `why-not`).
-#[derive(Clone, Debug, serde::Serialize)]
-pub struct Support {
-    pub node: NodeRef,
-    /// The certainty factor when it is a constant.
-    pub cf: Option<f64>,
-}
-
-/// One compiled rule.
-#[derive(Clone, Debug)]
-pub struct Rule {
-    /// Name, rationale, location and evidence, shared with every inference's report.
-    pub info: Arc<super::trace::RuleInfo>,
-    pub name: Name,
-    pub rationale: Option<Name>,
-    pub salience: i64,
-    /// Position in declaration order (files in the order given, rules in source order).
-    pub order: u32,
-    pub location: Location,
-    /// `suggest` actions: nodes and constant certainty factors.
-    pub supports: Arc<[Support]>,
-    /// `rule_out` actions.
-    pub excludes: Arc<[NodeRef]>,
-    pub(crate) conditions: Vec<CCondition>,
-    pub(crate) actions: Vec<CAction>,
-    pub(crate) locals: Vec<Name>,
-    pub(crate) reads: Vec<ReadKey>,
-}
-
-impl Rule {
-    /// The source text of each condition, canonically printed.
-    pub fn condition_texts(&self) -> Vec<&str> {
-        self.conditions.iter().map(|c| &*c.text).collect()
-    }
-}
-
-/// Names of one taxonomy's nodes, shared by every inference (indexed by `NodeId::index`).
-#[derive(Clone, Debug)]
-pub(crate) struct TaxNames {
-    pub tax: Name,
-    pub names: Vec<Name>,
-    pub labels: Vec<Option<Name>>,
-    /// The label, or the name when there is none.
-    pub display: Vec<Name>,
-    /// Node names from the root down to each node.
-    pub paths: Vec<Arc<[Name]>>,
-    pub parents: Vec<Option<Name>>,
-}
-
-impl TaxNames {
-    fn new(t: &taxonomy::Taxonomy) -> TaxNames {
-        let mut ids = t.nodes();
-        ids.sort_by_key(|n| n.index());
-        let names: Vec<Name> = ids.iter().map(|n| Name::from(t.name_of(*n))).collect();
-        let get = |i: usize| names.get(i).cloned().unwrap_or_else(|| Name::from("?"));
-        TaxNames {
-            tax: Name::from(t.name()),
-            labels: ids
-                .iter()
-                .map(|n| t.node(*n).label.as_deref().map(Name::from))
-                .collect(),
-            display: ids
-                .iter()
-                .map(|n| Name::from(t.node(*n).display_name()))
-                .collect(),
-            paths: ids
-                .iter()
-                .map(|n| {
-                    t.path_from_root(*n)
-                        .iter()
-                        .map(|p| get(p.index()))
-                        .collect()
-                })
-                .collect(),
-            parents: ids
-                .iter()
-                .map(|n| t.parent(*n).map(|p| get(p.index())))
-                .collect(),
-            names,
-        }
-    }
-}
-
-/// A compiled rule base, with the taxonomies its node references point into.
-#[derive(Clone, Debug)]
-pub struct Program {
-    pub(crate) rules: Vec<Rule>,
-    pub(crate) slots: Interner,
-    /// Single-entity kinds; the index is the entity id in working memory.
-    pub(crate) roots: Vec<Name>,
-    pub(crate) plural: BTreeSet<String>,
-    pub(crate) index: FxMap<ReadKey, Vec<u32>>,
-    pub(crate) taxonomies: Arc<Taxonomies>,
-    pub(crate) tax_names: Vec<TaxNames>,
-}
-
 /// One rule to compile and the file it is in.
 #[derive(Clone, Copy)]
 pub struct RuleSource<'a> {
+    /// The file in the caller's source map, for the labels of errors.
+    pub file: FileId,
+    /// The file's name and line starts, for the rule's locations.
     pub lines: &'a LineIndex,
+    /// The rule as parsed and checked.
     pub decl: &'a RuleDecl,
 }
 
 /// What compilation needs to resolve names.
 #[derive(Clone)]
 pub struct CompileEnv<'a> {
+    /// The knowledge base's taxonomies, which node references resolve against.
     pub taxonomies: Arc<Taxonomies>,
+    /// The builtins rules may call.
     pub registry: &'a Registry,
     /// Entity kinds with many entities (default [`PLURAL_KINDS`]).
     pub plural_kinds: Vec<String>,
 }
 
 impl<'a> CompileEnv<'a> {
+    /// An environment with the default plural kinds ([`PLURAL_KINDS`]).
     pub fn new(taxonomies: Arc<Taxonomies>, registry: &'a Registry) -> CompileEnv<'a> {
         CompileEnv {
             taxonomies,
@@ -382,11 +68,12 @@ impl<'a> CompileEnv<'a> {
 }
 
 impl Program {
-    /// Compiles rules in declaration order. Every error is reported.
+    /// Compiles checked rules in declaration order. An error is internal (code
+    /// [`code::BUILD`]): the checker passed something the compiler cannot lower.
     pub fn compile(
         rules: &[RuleSource<'_>],
         env: &CompileEnv<'_>,
-    ) -> Result<Program, Vec<CompileError>> {
+    ) -> Result<Program, Vec<Diagnostic>> {
         let mut prog = Program {
             rules: Vec::with_capacity(rules.len()),
             slots: Interner::default(),
@@ -397,24 +84,12 @@ impl Program {
             tax_names: env.taxonomies.iter().map(TaxNames::new).collect(),
         };
         let mut errors = Vec::new();
-        let mut seen: HashMap<String, Location> = HashMap::new();
         for (i, src) in rules.iter().enumerate() {
-            let name = &src.decl.name.name;
-            let here = src.lines.locate(src.decl.name.span.start);
-            if let Some(first) = seen.get(name) {
-                errors.push(CompileError {
-                    file: src.lines.file().to_string(),
-                    span: src.decl.name.span,
-                    location: here,
-                    message: format!("rule `{name}` is declared twice (first at {first})"),
-                });
-                continue;
-            }
-            seen.insert(name.clone(), here);
             let order = u32::try_from(i).unwrap_or(u32::MAX);
             let mut c = RuleCompiler {
                 prog: &mut prog,
                 env,
+                file: Some(src.file),
                 lines: src.lines,
                 locals: Vec::new(),
                 scope: Vec::new(),
@@ -442,28 +117,15 @@ impl Program {
         Ok(prog)
     }
 
-    /// The rules in declaration order.
-    pub fn rules(&self) -> &[Rule] {
-        &self.rules
-    }
-
-    /// The rule with this name.
-    pub fn rule(&self, name: &str) -> Option<&Rule> {
-        self.rules.iter().find(|r| &*r.name == name)
-    }
-
-    pub fn taxonomies(&self) -> &Arc<Taxonomies> {
-        &self.taxonomies
-    }
-
-    /// Compiles a standalone expression against this program (for case expectations): paths to
-    /// facts, taxonomy nodes and symbols; no locals.
+    /// Compiles a standalone checked expression against this program (for case expectations):
+    /// paths to facts, taxonomy nodes and symbols; no locals. An error is internal, as for
+    /// [`Program::compile`], and carries its location as a note.
     pub fn compile_expr(
         &self,
         expr: &Expr,
         lines: &LineIndex,
         registry: &Registry,
-    ) -> Result<CompiledExpr, CompileError> {
+    ) -> Result<CompiledExpr, Diagnostic> {
         let mut scratch = self.clone();
         let env = CompileEnv {
             taxonomies: self.taxonomies.clone(),
@@ -473,6 +135,7 @@ impl Program {
         let mut c = RuleCompiler {
             prog: &mut scratch,
             env: &env,
+            file: None,
             lines,
             locals: Vec::new(),
             scope: Vec::new(),
@@ -492,13 +155,6 @@ impl Program {
             text: Name::from(expr_text(expr).as_str()),
         })
     }
-}
-
-/// A standalone compiled expression (see [`Program::compile_expr`]).
-#[derive(Clone, Debug)]
-pub struct CompiledExpr {
-    pub(crate) expr: CExpr,
-    pub text: Name,
 }
 
 fn forget_unknown_slots(e: &mut CExpr, known: &Interner) {
@@ -552,23 +208,27 @@ struct Scoped {
 struct RuleCompiler<'p, 'e, 'r> {
     prog: &'p mut Program,
     env: &'e CompileEnv<'r>,
+    /// Where errors are labelled; `None` for a standalone expression (located by a note).
+    file: Option<FileId>,
     lines: &'e LineIndex,
     locals: Vec<Name>,
     scope: Vec<Scoped>,
     reads: BTreeSet<ReadKey>,
-    errors: Vec<CompileError>,
+    errors: Vec<Diagnostic>,
     /// Record reads (conditions) or not (actions).
     reading: bool,
 }
 
 impl RuleCompiler<'_, '_, '_> {
+    /// Records what the compiler cannot lower: checked input never gets here.
     fn err(&mut self, span: Span, message: impl Into<String>) {
-        self.errors.push(CompileError {
-            file: self.lines.file().to_string(),
-            span,
-            location: self.lines.locate(span.start),
-            message: message.into(),
-        });
+        let d = Diagnostic::error(code::BUILD, format!("internal error: {}", message.into()))
+            .with_note("the checker passed this; it is a bug in prehensile, please report it");
+        let d = match self.file {
+            Some(file) => d.with_label(Label::primary(file, span, "cannot compile this")),
+            None => d.with_note(format!("at {}", self.lines.locate(span.start))),
+        };
+        self.errors.push(d);
     }
 
     fn read(&mut self, key: ReadKey) {
@@ -695,7 +355,7 @@ impl RuleCompiler<'_, '_, '_> {
                 Action::Derive { target, value, .. } => {
                     let v = self.expr(value);
                     let text = format!("derive {} = {}", target.dotted(), expr_text(value));
-                    let Some((entity, slot)) = self.derive_target(target, false) else {
+                    let Some((entity, slot)) = self.derive_target(target) else {
                         continue;
                     };
                     (
@@ -711,7 +371,7 @@ impl RuleCompiler<'_, '_, '_> {
                 Action::Set { target, value, .. } => {
                     let v = self.expr(value);
                     let text = format!("set {} = {}", target.dotted(), expr_text(value));
-                    let Some((_, slot)) = self.derive_target(target, true) else {
+                    let Some((_, slot)) = self.derive_target(target) else {
                         continue;
                     };
                     (
@@ -734,20 +394,7 @@ impl RuleCompiler<'_, '_, '_> {
                         }
                         _ => None,
                     };
-                    if let Some(v) = constant {
-                        if !(-1.0..=1.0).contains(&v) {
-                            self.err(cf.span, format!("certainty factor {v} is outside -1 .. 1"));
-                        }
-                    } else if let CExpr::Const(v) = &cfe {
-                        self.err(
-                            cf.span,
-                            format!(
-                                "a certainty factor is a plain number, not {}",
-                                v.type_name()
-                            ),
-                        );
-                    }
-                    supports.push(Support {
+                    supports.push(Evidence {
                         node: target.node.clone(),
                         cf: constant,
                     });
@@ -783,7 +430,7 @@ impl RuleCompiler<'_, '_, '_> {
             .map(|r| Name::from(r.value.as_str()));
         let location = self.lines.locate(decl.span.start);
         let salience = decl.salience.map(|(s, _)| s).unwrap_or(0);
-        let info = Arc::new(super::trace::RuleInfo {
+        let info = Arc::new(RuleInfo {
             name: name.clone(),
             rationale: rationale.clone(),
             location: location.clone(),
@@ -810,8 +457,8 @@ impl RuleCompiler<'_, '_, '_> {
         })
     }
 
-    /// `object.slot` for derive, `planner.slot` for set.
-    fn derive_target(&mut self, target: &Path, planner: bool) -> Option<(u32, Sym)> {
+    /// `object.slot` for derive, `planner.slot` for set (the checker allows no other entity).
+    fn derive_target(&mut self, target: &Path) -> Option<(u32, Sym)> {
         let segs: Vec<&str> = target.segments.iter().map(|s| s.name.as_str()).collect();
         let [root, slot] = segs.as_slice() else {
             self.err(
@@ -820,17 +467,6 @@ impl RuleCompiler<'_, '_, '_> {
             );
             return None;
         };
-        if planner && *root != "planner" {
-            self.err(target.span, format!("`set` assigns planner parameters (`planner.{slot}`), not `{root}.{slot}`; use `derive`"));
-            return None;
-        }
-        if self.prog.plural.contains(*root)
-            || self.env.taxonomies.get(root).is_some()
-            || self.lookup_local(root).is_some()
-        {
-            self.err(target.span, format!("cannot derive a fact of `{root}`: only single entities (object, task, hand, scene, planner) hold derived facts"));
-            return None;
-        }
         let entity = self.add_root(root);
         let sym = self.prog.slots.intern(slot);
         Some((entity, sym))
@@ -1007,16 +643,8 @@ impl RuleCompiler<'_, '_, '_> {
     }
 
     fn number(&mut self, value: f64, unit: Option<&dsl::ast::UnitExpr>, span: Span) -> CExpr {
-        let terms: Vec<(&str, i8)> = unit
-            .map(|u| {
-                u.terms
-                    .iter()
-                    .map(|t| (t.symbol.as_str(), t.exponent))
-                    .collect()
-            })
-            .unwrap_or_default();
-        match resolve_unit(&terms) {
-            Ok(r) => CExpr::Const(Value::Quantity(Quantity::new(value * r.factor, r.dim))),
+        match literal_quantity(value, unit) {
+            Ok(q) => CExpr::Const(Value::Quantity(q)),
             Err(e) => {
                 self.err(unit.map(|u| u.span).unwrap_or(span), e.to_string());
                 CExpr::Const(Value::scalar(value))
@@ -1135,15 +763,6 @@ impl RuleCompiler<'_, '_, '_> {
                 // Compiled as a read, so the rule is indexed by the slot: deriving it later
                 // re-evaluates the rule.
                 let fact = self.expr(arg);
-                if !matches!(fact, CExpr::Fact { .. } | CExpr::Member { .. }) {
-                    self.err(
-                        arg.span,
-                        format!(
-                            "`known` needs a fact (`ENTITY.SLOT`), not `{}`",
-                            expr_text(arg)
-                        ),
-                    );
-                }
                 CExpr::Known {
                     fact: Box::new(fact),
                     text: Name::from(expr_text(expr).as_str()),
@@ -1159,11 +778,7 @@ impl RuleCompiler<'_, '_, '_> {
 
     fn call(&mut self, func: &dsl::ast::Ident, args: &[dsl::ast::Arg], whole: &Expr) -> CExpr {
         let Some(b) = self.env.registry.get(&func.name).cloned() else {
-            let names = self.env.registry.names();
-            let hint = dsl::suggest::closest(&func.name, names.iter().copied())
-                .map(|s| format!(" (did you mean `{s}`?)"))
-                .unwrap_or_default();
-            self.err(func.span, format!("unknown builtin `{}`{hint}", func.name));
+            self.err(func.span, format!("unknown builtin `{}`", func.name));
             return CExpr::Const(Value::Bool(false));
         };
         let sig = b.signature().clone();
@@ -1185,27 +800,19 @@ impl RuleCompiler<'_, '_, '_> {
                 self.read(ReadKey::Kind(kind));
             }
             match &arg.name {
-                Some(n) => match sig.params.iter().position(|p| p.name == n.name) {
-                    Some(i) => {
-                        if params.get(i).is_some_and(Option::is_some) {
-                            self.err(n.span, format!("argument `{}` given twice", n.name));
-                        }
-                        if let Some(slot) = params.get_mut(i) {
-                            *slot = Some(value);
-                        }
-                    }
-                    None => {
-                        let known: Vec<&str> = sig.params.iter().map(|p| p.name.as_str()).collect();
-                        self.err(
-                            n.span,
-                            format!(
-                                "`{}` has no parameter `{}` (parameters: {})",
-                                sig.name,
-                                n.name,
-                                known.join(", ")
-                            ),
-                        );
-                    }
+                // The checker reports an argument given twice or a required one missing;
+                // only an argument with no place in the call is beyond lowering.
+                Some(n) => match params.get_mut(
+                    sig.params
+                        .iter()
+                        .position(|p| p.name == n.name)
+                        .unwrap_or(usize::MAX),
+                ) {
+                    Some(slot) => *slot = Some(value),
+                    None => self.err(
+                        n.span,
+                        format!("`{}` has no parameter `{}`", sig.name, n.name),
+                    ),
                 },
                 None => {
                     while next_positional < params.len()
@@ -1231,14 +838,6 @@ impl RuleCompiler<'_, '_, '_> {
                 }
             }
         }
-        for (p, given) in sig.params.iter().zip(params.iter()) {
-            if p.required && given.is_none() {
-                self.err(
-                    whole.span,
-                    format!("`{}` needs argument `{}`", sig.name, p.name),
-                );
-            }
-        }
         CExpr::Call {
             builtin: BuiltinHandle(b),
             params,
@@ -1246,34 +845,4 @@ impl RuleCompiler<'_, '_, '_> {
             text: Name::from(expr_text(whole).as_str()),
         }
     }
-}
-
-/// The rules reading each key, by rule name (for tests and `--explain-index` style tooling).
-#[cfg(test)]
-pub(crate) fn index_by_name(p: &Program) -> std::collections::BTreeMap<String, Vec<String>> {
-    let mut out = std::collections::BTreeMap::new();
-    for (key, rules) in &p.index {
-        let k = match key {
-            ReadKey::Slot(e, s) => format!(
-                "{}.{}",
-                p.roots.get(*e as usize).map(|n| &**n).unwrap_or("?"),
-                p.slots.name(*s).map(|n| &**n).unwrap_or("?")
-            ),
-            ReadKey::KindSlot(k, s) => {
-                format!("{k}*.{}", p.slots.name(*s).map(|n| &**n).unwrap_or("?"))
-            }
-            ReadKey::Entity(e) => format!(
-                "{}.*",
-                p.roots.get(*e as usize).map(|n| &**n).unwrap_or("?")
-            ),
-            ReadKey::Kind(k) => format!("{k}*.*"),
-        };
-        let mut names: Vec<String> = rules
-            .iter()
-            .filter_map(|r| p.rules.get(*r as usize).map(|r| r.name.to_string()))
-            .collect();
-        names.sort();
-        out.insert(k, names);
-    }
-    out
 }

@@ -1,9 +1,9 @@
 //! Constant expressions: the values of fact libraries and problem files (`350 g`,
 //! `0 mm .. 85 mm`, `[cutkosky.tripod, cutkosky.thumb_index]`, `rubber`).
 
-use dsl::ast::{BinaryOp, Expr, ExprKind, Span, UnaryOp};
+use dsl::ast::{BinaryOp, Expr, ExprKind, Span, UnaryOp, literal_quantity};
 use taxonomy::Taxonomies;
-use units::{Quantity, resolve_unit};
+use units::Quantity;
 
 use super::value::{Name, NodeRef, Value};
 
@@ -11,7 +11,9 @@ use super::value::{Name, NodeRef, Value};
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("{message}")]
 pub struct ConstError {
+    /// The offending part of the expression.
     pub span: Span,
+    /// What is wrong with it.
     pub message: String,
 }
 
@@ -26,24 +28,13 @@ fn fail<T>(span: Span, message: impl Into<String>) -> Result<T, ConstError> {
 /// `taxonomy.node` (nodes), lists, ranges, negation and arithmetic on numbers.
 pub fn constant(e: &Expr, taxonomies: &Taxonomies) -> Result<Value, ConstError> {
     match &e.kind {
-        ExprKind::Number { value, unit } => {
-            let terms: Vec<(&str, i8)> = unit
-                .as_ref()
-                .map(|u| {
-                    u.terms
-                        .iter()
-                        .map(|t| (t.symbol.as_str(), t.exponent))
-                        .collect()
-                })
-                .unwrap_or_default();
-            match resolve_unit(&terms) {
-                Ok(r) => Ok(Value::Quantity(Quantity::new(value * r.factor, r.dim))),
-                Err(err) => fail(
-                    unit.as_ref().map(|u| u.span).unwrap_or(e.span),
-                    err.to_string(),
-                ),
-            }
-        }
+        ExprKind::Number { value, unit } => match literal_quantity(*value, unit.as_ref()) {
+            Ok(q) => Ok(Value::Quantity(q)),
+            Err(err) => fail(
+                unit.as_ref().map(|u| u.span).unwrap_or(e.span),
+                err.to_string(),
+            ),
+        },
         ExprKind::Str(s) => Ok(Value::Str(Name::from(s.as_str()))),
         ExprKind::Bool(b) => Ok(Value::Bool(*b)),
         ExprKind::Path(p) => {

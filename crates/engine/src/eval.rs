@@ -9,7 +9,7 @@ use std::cmp::Ordering;
 use units::Quantity;
 
 use super::builtins::{Args, CallContext};
-use super::compile::{ArithOp, CExpr, CmpOp};
+use super::ir::{ArithOp, CExpr, CmpOp};
 use super::memory::{FactId, Memory};
 use super::trace::{CallRecord, FailureDetail};
 use super::value::{Name, Value, approx_eq};
@@ -84,7 +84,7 @@ fn err<T>(msg: impl Into<String>) -> Result<T, Missing> {
 }
 
 impl Evaluator<'_, '_> {
-    fn read_fact(&mut self, entity: u32, slot: &super::compile::SlotRef, what: &Name) -> Ev {
+    fn read_fact(&mut self, entity: u32, slot: &super::ir::SlotRef, what: &Name) -> Ev {
         let id = self.mem.lookup(entity, slot);
         let fact = id.and_then(|i| self.mem.fact(i));
         if self.record {

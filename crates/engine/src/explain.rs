@@ -19,18 +19,24 @@ use super::value::{Location, Name, NodeRef, Provenance};
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 #[error("taxonomy `{taxonomy}` has no node `{given}`")]
 pub struct ExplainError {
+    /// The taxonomy asked about.
     pub taxonomy: String,
+    /// The node name as given.
     pub given: String,
 }
 
 /// Why a node has the belief it has.
 #[derive(Clone, Debug, Serialize)]
 pub struct Why {
+    /// The node explained.
     pub node: NodeRef,
+    /// Its label, if declared.
     pub label: Option<Name>,
+    /// Its number (`#7`), if declared.
     pub number: Option<u32>,
     /// Node names from the root down.
     pub path: Vec<Name>,
+    /// Its belief, combined over the node and its ancestors.
     pub belief: Belief,
     /// The grasp's share of the distribution over the eligible grasps (`None` for an internal
     /// node).
@@ -41,9 +47,13 @@ pub struct Why {
     pub of: u32,
     /// The same node in the other taxonomies.
     pub mapped: Vec<Counterpart>,
+    /// True when the node is the chosen grasp.
     pub chosen: bool,
+    /// Whether the hand can form it (`None` for an internal node).
     pub realisation: Option<Realisation>,
+    /// The hand of the problem, if any.
     pub hand: Option<String>,
+    /// The `rule_out` that excludes it, if one does.
     pub excluded_by: Option<Exclusion>,
     /// Evidence on the node and its ancestors, root first.
     pub evidence: Vec<EvidenceItem>,
@@ -59,41 +69,57 @@ pub struct Why {
 pub enum WhyNotReason {
     /// The node, or an ancestor, was ruled out.
     Excluded {
+        /// The `rule_out` that excludes it.
         exclusion: Exclusion,
+        /// That rule's rationale.
         rationale: Option<Name>,
     },
     /// An internal node: the choice is among grasp types.
     NotAGrasp,
+    /// The hand cannot form this grasp.
     NotRealisable {
+        /// The hand of the problem, if any.
         hand: Option<String>,
     },
     /// Another grasp had more belief.
     LowerBelief {
+        /// The node's belief.
         belief: f64,
+        /// The grasp chosen instead.
         chosen: NodeRef,
+        /// The chosen grasp's belief.
         chosen_belief: f64,
     },
     /// Equal belief; the chosen grasp won the tie.
     LostTie {
+        /// The grasp chosen instead.
         chosen: NodeRef,
+        /// How the tie was broken.
         reason: String,
     },
     /// Nothing was chosen.
     NoChoice {
+        /// Why nothing was chosen.
         reason: String,
     },
     /// A rule gave evidence against the node or an ancestor.
     EvidenceAgainst {
+        /// The evidence against it.
         evidence: EvidenceItem,
+        /// That rule's rationale.
         rationale: Option<Name>,
     },
     /// A rule that would have supported the node (or an ancestor) did not fire.
     RuleDidNotFire {
+        /// The rule.
         rule: Name,
+        /// Its rationale.
         rationale: Option<Name>,
+        /// Where it is declared.
         location: Location,
         /// The node its `suggest` names.
         supports: NodeRef,
+        /// The certainty factor it would give, when a constant.
         cf: Option<f64>,
         /// The first condition that failed at its last evaluation.
         failure: Option<Box<Failure>>,
@@ -103,14 +129,21 @@ pub enum WhyNotReason {
 /// Why a node was not chosen.
 #[derive(Clone, Debug, Serialize)]
 pub struct WhyNot {
+    /// The node asked about.
     pub node: NodeRef,
+    /// Its label, if declared.
     pub label: Option<Name>,
+    /// Its number (`#7`), if declared.
     pub number: Option<u32>,
+    /// Its belief.
     pub belief: Belief,
+    /// Its rank among the grasps (`None` for an internal node).
     pub rank: Option<u32>,
     /// It was chosen after all.
     pub is_chosen: bool,
+    /// The grasp chosen, if any.
     pub chosen: Option<NodeRef>,
+    /// Every reason it was not chosen, most decisive first.
     pub reasons: Vec<WhyNotReason>,
     /// How the schema's slots print, for the failed conditions' actual and required values.
     #[serde(skip)]
@@ -120,12 +153,19 @@ pub struct WhyNot {
 /// One side of a comparison.
 #[derive(Clone, Debug, Serialize)]
 pub struct Side {
+    /// The node.
     pub node: NodeRef,
+    /// Its label, if declared.
     pub label: Option<Name>,
+    /// Its number (`#7`), if declared.
     pub number: Option<u32>,
+    /// Its belief.
     pub belief: Belief,
+    /// Its rank among the grasps (`None` for an internal node).
     pub rank: Option<u32>,
+    /// Whether the hand can form it (`None` for an internal node).
     pub realisation: Option<Realisation>,
+    /// The `rule_out` that excludes it, if one does.
     pub excluded_by: Option<Exclusion>,
     /// Evidence on this side's path below the common ancestor: what separates it from the other.
     pub evidence: Vec<EvidenceItem>,
@@ -134,13 +174,17 @@ pub struct Side {
 /// The evidence that separates two nodes.
 #[derive(Clone, Debug, Serialize)]
 pub struct Comparison {
+    /// The first node compared.
     pub a: Side,
+    /// The second node compared.
     pub b: Side,
+    /// Their nearest common ancestor, if they are in one tree.
     pub common_ancestor: Option<NodeRef>,
     /// Evidence on the common ancestor and above, which counts for both.
     pub shared: Vec<EvidenceItem>,
     /// The node that ranks higher, if they differ.
     pub preferred: Option<NodeRef>,
+    /// The comparison in one sentence.
     pub verdict: String,
 }
 

@@ -49,9 +49,11 @@ use super::value::{Location, Name, NodeRef, Value};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Realisation {
+    /// The hand forms the grasp as the taxonomy describes it.
     Realised,
     /// The hand forms an approximation (a parallel jaw's two-face grip for a wrap).
     Approximated,
+    /// The hand cannot form the grasp.
     NotRealisable,
 }
 
@@ -70,8 +72,11 @@ impl std::fmt::Display for Realisation {
 pub struct EvidenceItem {
     /// The node the rule suggested (the grasp itself or an ancestor).
     pub node: NodeRef,
+    /// The certainty factor given.
     pub cf: f64,
+    /// The rule that gave it.
     pub rule: Name,
+    /// The firing that gave it.
     pub firing: u32,
 }
 
@@ -80,18 +85,26 @@ pub struct EvidenceItem {
 pub struct Exclusion {
     /// The node named by `rule_out` (the excluded node or an ancestor).
     pub node: NodeRef,
+    /// The rule that excluded it.
     pub rule: Name,
+    /// The firing that excluded it.
     pub firing: u32,
+    /// Where the `rule_out` is written.
     pub location: Location,
 }
 
 /// Belief and status of one node of the choice taxonomy.
 #[derive(Clone, Debug, Serialize)]
 pub struct NodeBelief {
+    /// The node.
     pub node: NodeRef,
+    /// Its label, if declared.
     pub label: Option<Name>,
+    /// Its number (`#7`), if declared.
     pub number: Option<u32>,
+    /// Its parent's name (`None` for a root).
     pub parent: Option<Name>,
+    /// Its depth below the root (the root is 0).
     pub depth: u32,
     /// Declared with `grasp`: a candidate of the choice.
     pub is_grasp: bool,
@@ -151,15 +164,21 @@ pub const DEFAULT_BELIEF_SHARPNESS: f64 = 4.0;
 pub struct RankedGrasp {
     /// 1-based.
     pub rank: u32,
+    /// The grasp.
     pub node: NodeRef,
+    /// Its label, or its name when it has none.
     pub label: Name,
+    /// Its number (`#7`), if declared.
     pub number: Option<u32>,
+    /// Its belief, combined over the grasp and its ancestors.
     pub belief: f64,
     /// The share of the distribution over the eligible grasps (0 when not eligible).
     pub probability: f64,
     /// Node names from the root down to the grasp.
     pub path: Arc<[Name]>,
+    /// Whether the hand can form it.
     pub realisation: Realisation,
+    /// A `rule_out` excludes it or an ancestor.
     pub excluded: bool,
     /// Realisable and not excluded.
     pub eligible: bool,
@@ -170,12 +189,19 @@ pub struct RankedGrasp {
 /// The chosen grasp.
 #[derive(Clone, Debug, Serialize)]
 pub struct Choice {
+    /// The grasp.
     pub node: NodeRef,
+    /// Its label, or its name when it has none.
     pub label: Name,
+    /// Its number (`#7`), if declared.
     pub number: Option<u32>,
+    /// Its belief.
     pub belief: f64,
+    /// Its share of the distribution over the eligible grasps.
     pub probability: f64,
+    /// Node names from the root down to the grasp.
     pub path: Arc<[Name]>,
+    /// Whether the hand can form it.
     pub realisation: Realisation,
     /// The same grasp in the other taxonomies.
     pub mapped: Vec<Counterpart>,
@@ -184,8 +210,11 @@ pub struct Choice {
 /// Counts for benchmarks and curiosity.
 #[derive(Clone, Debug, Serialize)]
 pub struct Stats {
+    /// Rules in the program.
     pub rules: u32,
+    /// Condition evaluations.
     pub evaluations: u32,
+    /// Rule firings.
     pub firings: u32,
 }
 
@@ -194,8 +223,11 @@ pub struct Stats {
 pub struct Inference {
     /// The taxonomy the grasp was chosen from.
     pub taxonomy: Name,
+    /// The object's name, if the problem has one.
     pub object: Option<String>,
+    /// The hand's name, if the problem has one.
     pub hand: Option<String>,
+    /// The chosen grasp (`None` when nothing is eligible).
     pub chosen: Option<Choice>,
     /// Why nothing was chosen, when nothing was.
     pub no_choice: Option<String>,
@@ -207,11 +239,15 @@ pub struct Inference {
     pub nodes: Vec<NodeBelief>,
     /// `planner.*` facts (defaults and the values rules set).
     pub planner: Vec<FactView>,
+    /// The notes of rules and of the problem loader, in order.
     pub notes: Vec<Note>,
     /// Every fact at the end, single entities first in a fixed order, then by slot.
     pub facts: Vec<FactView>,
+    /// Every firing and every rule's record.
     pub trace: Trace,
+    /// Warnings of the inference (a certainty factor clamped to -1 .. 1).
     pub warnings: Vec<String>,
+    /// Counts of rules, evaluations and firings.
     pub stats: Stats,
     /// How the schema's slots print (`percent` slots as `90%`): for renderers that show values
     /// the trace holds without their slot (why-not's actual against required). Not serialised.

@@ -8,6 +8,8 @@
 //! [`Inference::why_not`] and [`Inference::compare`] answer questions about it, and
 //! [`render`] prints answers as text.
 
+#![warn(missing_docs)]
+
 pub mod builtins;
 pub mod cf;
 mod compile;
@@ -16,6 +18,7 @@ mod eval;
 mod explain;
 mod hash;
 mod inference;
+mod ir;
 mod memory;
 pub mod render;
 mod run;
@@ -25,18 +28,18 @@ mod trace;
 mod value;
 
 pub use builtins::{Args, Builtin, BuiltinError, CallContext, FactSource, FnBuiltin, Registry};
-pub use compile::{
-    CompileEnv, CompileError, CompiledExpr, PLURAL_KINDS, Program, Rule, RuleSource,
-    SINGLETON_KINDS, Support,
-};
+pub use compile::{CompileEnv, PLURAL_KINDS, RuleSource, SINGLETON_KINDS};
 pub use constant::{ConstError, constant};
 pub use explain::{Comparison, ExplainError, Side, Why, WhyNot, WhyNotReason};
 pub use inference::{
     Choice, EvidenceItem, Exclusion, Inference, NodeBelief, RankedGrasp, Realisation, Stats,
 };
+pub use ir::{CompiledExpr, Program, Rule};
 pub use run::{EngineError, Input, InputEntity, InputFact, Note, RunOptions, Session, run};
 pub use shown::{Shown, SlotDisplay};
-pub use trace::{CallRecord, Effect, FactView, Failure, FailureDetail, Firing, RuleReport, Trace};
+pub use trace::{
+    CallRecord, Effect, Evidence, FactView, Failure, FailureDetail, Firing, RuleReport, Trace,
+};
 pub use value::{EntityRef, LineIndex, Location, Name, NodeRef, Provenance, Value};
 
 #[cfg(test)]

@@ -2,8 +2,8 @@
 //! and a version stamp that changes whenever its value does.
 
 use super::builtins::FactSource;
-use super::compile::{Program, SlotRef, Sym};
 use super::hash::FxMap;
+use super::ir::{Program, SlotRef, Sym};
 use super::value::{EntityRef, Name, Provenance, Value};
 
 pub(crate) type FactId = u32;

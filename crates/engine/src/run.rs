@@ -26,10 +26,10 @@ use super::hash::FxSet;
 use units::Dim;
 
 use super::cf;
-use super::compile::{
-    ActionKind, CExpr, CompiledExpr, CondKind, NodeTarget, NotePart, Program, ReadKey,
-};
 use super::eval::{CallCache, Evaluator, Missing, Read, compare, entity_value};
+use super::ir::{
+    ActionKind, CExpr, CompiledExpr, CondKind, NodeTarget, NotePart, Program, ReadKey, Sym,
+};
 use super::memory::{FactId, Memory};
 use super::shown::{Shown, SlotDisplay};
 use super::trace::{CallRecord, Effect, FactView, Failure, FailureDetail, Firing};
@@ -64,15 +64,24 @@ impl Default for RunOptions {
 #[derive(Clone, Debug, PartialEq, thiserror::Error)]
 pub enum EngineError {
     #[error("firing limit of {limit} reached; the rules that kept firing: {}", list_rules(.rules))]
+    /// The rules kept firing past the firing limit (a loop).
     FiringLimit {
+        /// The limit that was reached.
         limit: u32,
         /// The rules in the loop with their firing counts (among the last 200 firings), most
         /// first.
         rules: Vec<(String, u32)>,
     },
     #[error("unknown taxonomy `{name}` (known: {})", .known.join(", "))]
-    UnknownTaxonomy { name: String, known: Vec<String> },
+    /// The taxonomy asked for does not exist.
+    UnknownTaxonomy {
+        /// The name asked for.
+        name: String,
+        /// The taxonomies there are.
+        known: Vec<String>,
+    },
     #[error("the knowledge base has no taxonomy to choose a grasp from")]
+    /// There is no taxonomy to choose from.
     NoTaxonomy,
 }
 
@@ -87,22 +96,29 @@ fn list_rules(rules: &[(String, u32)]) -> String {
 /// One fact of the initial state.
 #[derive(Clone, Debug)]
 pub struct InputFact {
+    /// The slot.
     pub slot: String,
+    /// Its value.
     pub value: Value,
+    /// Where the value comes from.
     pub provenance: Provenance,
 }
 
 /// One entity of the initial state with its facts.
 #[derive(Clone, Debug)]
 pub struct InputEntity {
+    /// The entity kind (`object`, `obstacle`).
     pub kind: String,
+    /// The entity's name.
     pub name: String,
+    /// Its facts.
     pub facts: Vec<InputFact>,
 }
 
 /// The initial facts of one problem.
 #[derive(Clone, Debug, Default)]
 pub struct Input {
+    /// The entities, each with its facts.
     pub entities: Vec<InputEntity>,
 }
 
@@ -189,9 +205,11 @@ pub(crate) struct ExclusionRec {
 /// A note recorded by a rule.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Note {
+    /// The note's text, with its `{...}` parts filled in.
     pub text: String,
     /// The rule and firing, or `None` for notes of the problem loader.
     pub rule: Option<Name>,
+    /// The firing that recorded it, for a rule's note.
     pub firing: Option<u32>,
 }
 
@@ -426,6 +444,28 @@ impl<'p> Session<'p> {
     }
 
     /// Marks the rules that read `entity.slot` for re-evaluation.
+    /// Writes a `derive` or `set` action's value to `entity.slot`, re-queueing the rules that
+    /// read it when it changed: the value before, whether it changed, and how the slot prints.
+    fn write_slot(
+        &mut self,
+        entity: u32,
+        slot: Sym,
+        value: Value,
+        prov: &Provenance,
+    ) -> (Option<Value>, bool, Shown) {
+        let slot_name = self
+            .prog
+            .slots
+            .name(slot)
+            .cloned()
+            .unwrap_or_else(|| Name::from("?"));
+        let w = self.mem.write(entity, &slot_name, value, prov.clone());
+        if w.changed {
+            self.touched(entity, &slot_name);
+        }
+        (w.previous, w.changed, self.shown(entity, &slot_name))
+    }
+
     fn touched(&mut self, entity: u32, slot: &str) {
         let prog = self.prog;
         let Some(kind) = self
@@ -768,21 +808,14 @@ impl<'p> Session<'p> {
                     value,
                 } => match ev.eval(value) {
                     Ok(v) => {
-                        let slot_name = prog
-                            .slots
-                            .name(*slot)
-                            .cloned()
-                            .unwrap_or_else(|| Name::from("?"));
-                        let w = self.mem.write(*entity, &slot_name, v.clone(), prov.clone());
-                        if w.changed {
-                            self.touched(*entity, &slot_name);
-                        }
+                        let (previous, changed, shown) =
+                            self.write_slot(*entity, *slot, v.clone(), &prov);
                         effects.push(Effect::Derived {
                             fact: target.to_string(),
                             value: v,
-                            previous: w.previous,
-                            changed: w.changed,
-                            shown: self.shown(*entity, &slot_name),
+                            previous,
+                            changed,
+                            shown,
                         });
                     }
                     Err(m) => self.skip(&mut effects, &action.text, &rule.name, m),
@@ -793,22 +826,15 @@ impl<'p> Session<'p> {
                     value,
                 } => match ev.eval(value) {
                     Ok(v) => {
-                        let slot_name = prog
-                            .slots
-                            .name(*slot)
-                            .cloned()
-                            .unwrap_or_else(|| Name::from("?"));
                         let planner = self.mem.entity("planner", "planner");
-                        let w = self.mem.write(planner, &slot_name, v.clone(), prov.clone());
-                        if w.changed {
-                            self.touched(planner, &slot_name);
-                        }
+                        let (previous, changed, shown) =
+                            self.write_slot(planner, *slot, v.clone(), &prov);
                         effects.push(Effect::Set {
                             param: target.to_string(),
                             value: v,
-                            previous: w.previous,
-                            changed: w.changed,
-                            shown: self.shown(planner, &slot_name),
+                            previous,
+                            changed,
+                            shown,
                         });
                     }
                     Err(m) => self.skip(&mut effects, &action.text, &rule.name, m),

@@ -259,12 +259,13 @@ fn compile(rules: Vec<R>) -> Program {
     try_compile(rules).unwrap()
 }
 
-fn try_compile(rules: Vec<R>) -> Result<Program, Vec<CompileError>> {
+fn try_compile(rules: Vec<R>) -> Result<Program, Vec<dsl::diagnostic::Diagnostic>> {
     let decls: Vec<RuleDecl> = rules.into_iter().map(|r| r.0).collect();
     let lines = LineIndex::new("test.rules", "");
     let srcs: Vec<RuleSource<'_>> = decls
         .iter()
         .map(|d| RuleSource {
+            file: dsl::source::FileId(0),
             lines: &lines,
             decl: d,
         })
@@ -555,42 +556,46 @@ fn builtin_calls_are_recorded_with_inputs_and_outputs() {
 }
 
 #[test]
-fn compile_errors_name_the_problem() {
+fn unchecked_input_is_an_internal_error_not_a_panic() {
+    // The checker reports these to the user (E0104, E0101); the compiler, which trusts checked
+    // input, still must not panic or lower them silently when given them unchecked.
     let errs = try_compile(vec![
         rule("a")
             .when(b(BinaryOp::Gt, call("atna", vec![(None, n(1.0))]), n(0.0)))
             .note("x"),
         rule("b").suggest("t.nowhere", 0.5),
-        rule("c").suggest("t.tripod", 1.5),
-        rule("d").set("object.x", n(1.0)),
-        rule("a"),
     ])
     .unwrap_err();
-    let msgs: Vec<String> = errs.iter().map(|e| e.message.clone()).collect();
+    assert_eq!(errs.len(), 2, "{errs:?}");
+    for e in &errs {
+        assert_eq!(e.code, dsl::diagnostic::code::BUILD);
+        assert!(e.message.starts_with("internal error: "), "{e:?}");
+        assert!(e.primary().is_some(), "labelled in its file: {e:?}");
+    }
     assert!(
-        msgs.iter()
-            .any(|m| m.contains("unknown builtin `atna` (did you mean `atan`?)")),
-        "{msgs:?}"
+        errs[0].message.contains("unknown builtin `atna`"),
+        "{errs:?}"
     );
     assert!(
-        msgs.iter()
-            .any(|m| m.contains("taxonomy `t` has no node `nowhere`")),
-        "{msgs:?}"
+        errs[1]
+            .message
+            .contains("taxonomy `t` has no node `nowhere`"),
+        "{errs:?}"
     );
-    assert!(
-        msgs.iter().any(|m| m.contains("outside -1 .. 1")),
-        "{msgs:?}"
-    );
-    assert!(
-        msgs.iter()
-            .any(|m| m.contains("`set` assigns planner parameters")),
-        "{msgs:?}"
-    );
-    assert!(
-        msgs.iter()
-            .any(|m| m.contains("rule `a` is declared twice")),
-        "{msgs:?}"
-    );
+}
+
+#[test]
+fn what_the_checker_reports_is_not_checked_again() {
+    // A certainty factor out of range, a repeated rule name, a `known` of a non-fact: the
+    // checker's to report (E0301, E0120, E0125); the compiler lowers them as written, and the
+    // agenda clamps the certainty factor.
+    let prog = try_compile(vec![
+        rule("c").suggest("t.tripod", 1.5),
+        rule("c").when(known(p("t.power"))).note("x"),
+    ])
+    .unwrap();
+    assert_eq!(prog.rules().len(), 2);
+    assert_eq!(prog.rules()[0].supports[0].cf, Some(1.5));
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -620,7 +625,7 @@ fn forward_chaining_reaches_derived_facts_and_wakes_only_readers() {
             .derive("object.b", ex(ExprKind::Bool(true))),
         rule("unrelated").when(p("task.z")).note("z"),
     ]);
-    let index = super::compile::index_by_name(&prog);
+    let index = super::ir::index_by_name(&prog);
     assert_eq!(index.get("object.a"), Some(&vec!["b_from_a".to_string()]));
     assert_eq!(index.get("object.b"), Some(&vec!["c_from_b".to_string()]));
     assert_eq!(index.get("task.z"), Some(&vec!["unrelated".to_string()]));
@@ -1149,7 +1154,7 @@ fn known_indexes_the_rule_by_its_slot() {
             .derive("object.b", ex(ExprKind::Bool(true))),
         rule("once_b_is_known").when(known(p("object.b"))).note("b"),
     ]);
-    let index = super::compile::index_by_name(&prog);
+    let index = super::ir::index_by_name(&prog);
     assert_eq!(
         index.get("object.b"),
         Some(&vec!["once_b_is_known".to_string()])
@@ -1196,12 +1201,6 @@ fn known_inside_exists() {
     let inf = infer(&prog, &inp);
     assert!(inf.fired("measured_obstacle"));
     assert!(!inf.fired("unmeasured_obstacle"));
-}
-
-#[test]
-fn known_of_something_that_is_not_a_fact_does_not_compile() {
-    let err = try_compile(vec![rule("bad").when(known(p("t.power"))).note("x")]).unwrap_err();
-    assert!(err[0].message.contains("`known` needs a fact"), "{err:?}");
 }
 
 #[test]
@@ -1295,7 +1294,7 @@ fn an_index_picks_the_item_from_zero() {
     assert!(inf.fired("nested"));
     assert!(inf.fired("computed_index"));
     // Indexed by the slot it reads.
-    let index = super::compile::index_by_name(&prog);
+    let index = super::ir::index_by_name(&prog);
     assert!(index["hand.palm"].contains(&"wide_palm".to_string()));
     // A smaller first item: does not fire, and why-not gives the item's value.
     let narrow = input(&[(
@@ -1471,29 +1470,34 @@ fn a_failed_comparison_prints_both_sides_as_its_fact_prints() {
         }
         .text(&display)
     };
-    assert_eq!(
-        cmp("task.dexterity", "70%", 0.6, 0.7),
-        "task.dexterity is 60%, needs > 70%"
-    );
-    // A rule that wrote the fraction, or a constant: the required value in the slot's form.
-    assert_eq!(
-        cmp("task.dexterity", "0.7", 0.6, 0.7),
-        "task.dexterity is 60%, needs > 0.7 (= 70%)"
-    );
-    assert_eq!(
-        cmp("task.dexterity", "high_dexterity", 0.6, 0.125),
-        "task.dexterity is 60%, needs > high_dexterity (= 12.5%)"
-    );
-    // The fact on the right.
-    assert_eq!(
-        cmp("75%", "task.dexterity", 0.75, 0.6),
-        "75% is 75%, needs > task.dexterity (= 60%)"
-    );
-    // An expression of the fact is not the fact: plain.
-    assert_eq!(
-        cmp("task.dexterity * 2", "1", 1.2, 1.0),
-        "task.dexterity * 2 is 1.2, needs > 1"
-    );
+    let cases = [
+        (
+            ("task.dexterity", "70%", 0.6, 0.7),
+            "task.dexterity is 60%, needs > 70%",
+        ),
+        // A rule that wrote the fraction, or a constant: the required value in the slot's form.
+        (
+            ("task.dexterity", "0.7", 0.6, 0.7),
+            "task.dexterity is 60%, needs > 0.7 (= 70%)",
+        ),
+        (
+            ("task.dexterity", "high_dexterity", 0.6, 0.125),
+            "task.dexterity is 60%, needs > high_dexterity (= 12.5%)",
+        ),
+        // The fact on the right.
+        (
+            ("75%", "task.dexterity", 0.75, 0.6),
+            "75% is 75%, needs > task.dexterity (= 60%)",
+        ),
+        // An expression of the fact is not the fact: plain.
+        (
+            ("task.dexterity * 2", "1", 1.2, 1.0),
+            "task.dexterity * 2 is 1.2, needs > 1",
+        ),
+    ];
+    for ((lhs, rhs, actual, required), want) in cases {
+        assert_eq!(cmp(lhs, rhs, actual, required), want);
+    }
     let membership = FailureDetail::Membership {
         lhs: Name::from("task.dexterity"),
         rhs: Name::from("30% .. 50%"),

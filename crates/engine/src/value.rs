@@ -15,11 +15,14 @@ pub type Name = Arc<str>;
 /// A taxonomy node as a value: `cutkosky.precision` (serialised as that string).
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord)]
 pub struct NodeRef {
+    /// The taxonomy's name.
     pub taxonomy: Name,
+    /// The node's name.
     pub node: Name,
 }
 
 impl NodeRef {
+    /// The node `taxonomy.node`.
     pub fn new(taxonomy: &str, node: &str) -> NodeRef {
         NodeRef {
             taxonomy: Name::from(taxonomy),
@@ -43,7 +46,9 @@ impl fmt::Display for NodeRef {
 /// An entity as a value: the `object`, or one `obstacle` named `wall`.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub struct EntityRef {
+    /// The entity kind (`object`, `obstacle`).
     pub kind: Name,
+    /// The entity's name.
     pub name: Name,
 }
 
@@ -58,44 +63,56 @@ impl fmt::Display for EntityRef {
 pub enum Value {
     /// A number with a dimension (SI inside); plain numbers and percentages are dimensionless.
     Quantity(Quantity),
+    /// A condition's value.
     Bool(bool),
     /// A bare word: `low`, `cylinder`, `parallel_jaw`.
     Symbol(Name),
+    /// A quoted string.
     Str(Name),
+    /// A taxonomy node.
     Node(NodeRef),
+    /// A list of values.
     List(Arc<[Value]>),
     /// Inclusive at both ends.
     Range(Arc<(Value, Value)>),
     /// Named fields in a fixed order (builtin results such as a face pair).
     Record(Arc<[(Name, Value)]>),
+    /// An entity (a builtin's argument, an `exists` binding).
     Entity(EntityRef),
 }
 
 impl Value {
+    /// A plain (dimensionless) number.
     pub fn scalar(v: f64) -> Value {
         Value::Quantity(Quantity::scalar(v))
     }
 
+    /// A quantity of `value` (SI) and dimension `dim`.
     pub fn quantity(value: f64, dim: Dim) -> Value {
         Value::Quantity(Quantity::new(value, dim))
     }
 
+    /// The symbol (bare word) `s`.
     pub fn symbol(s: &str) -> Value {
         Value::Symbol(Name::from(s))
     }
 
+    /// The string `s`.
     pub fn string(s: &str) -> Value {
         Value::Str(Name::from(s))
     }
 
+    /// A list of these items.
     pub fn list(items: Vec<Value>) -> Value {
         Value::List(Arc::from(items))
     }
 
+    /// The inclusive range `lo .. hi`.
     pub fn range(lo: Value, hi: Value) -> Value {
         Value::Range(Arc::new((lo, hi)))
     }
 
+    /// A record of these fields, in this order.
     pub fn record(fields: Vec<(&str, Value)>) -> Value {
         Value::Record(
             fields
@@ -121,6 +138,7 @@ impl Value {
         }
     }
 
+    /// The quantity, if this is one.
     pub fn as_quantity(&self) -> Option<Quantity> {
         match self {
             Value::Quantity(q) => Some(*q),
@@ -128,6 +146,7 @@ impl Value {
         }
     }
 
+    /// The boolean, if this is one.
     pub fn as_bool(&self) -> Option<bool> {
         match self {
             Value::Bool(b) => Some(*b),
@@ -143,6 +162,7 @@ impl Value {
         }
     }
 
+    /// The items, if this is a list.
     pub fn as_list(&self) -> Option<&[Value]> {
         match self {
             Value::List(xs) => Some(xs),
@@ -150,6 +170,7 @@ impl Value {
         }
     }
 
+    /// The node, if this is one.
     pub fn as_node(&self) -> Option<&NodeRef> {
         match self {
             Value::Node(n) => Some(n),
@@ -315,8 +336,11 @@ impl Serialize for Value {
 /// A place in a source file, 1-based.
 #[derive(Clone, Debug, PartialEq, Eq, Hash, PartialOrd, Ord, Serialize)]
 pub struct Location {
+    /// The file's name as loaded.
     pub file: Name,
+    /// The line, 1-based.
     pub line: u32,
+    /// The column in characters, 1-based.
     pub col: u32,
 }
 
@@ -335,6 +359,7 @@ pub struct LineIndex {
 }
 
 impl LineIndex {
+    /// The index of `text`, the contents of the file named `file`.
     pub fn new(file: &str, text: &str) -> LineIndex {
         let mut starts = vec![0];
         for (i, b) in text.bytes().enumerate() {
@@ -349,6 +374,7 @@ impl LineIndex {
         }
     }
 
+    /// The file's name.
     pub fn file(&self) -> &Name {
         &self.file
     }
@@ -379,18 +405,36 @@ impl LineIndex {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Provenance {
     /// Stated in the problem file.
-    Given { location: Option<Location> },
+    Given {
+        /// Where it is stated, when it is in a file.
+        location: Option<Location>,
+    },
     /// From a fact library of the knowledge base (a hand, a material).
     Library {
+        /// What it is (`hand robotiq_2f85`).
         what: String,
+        /// Where it is written.
         location: Option<Location>,
     },
     /// Derived (`derive`) or set (`set`) by a rule in a firing.
-    Derived { rule: Name, firing: u32 },
+    Derived {
+        /// The rule.
+        rule: Name,
+        /// The firing.
+        firing: u32,
+    },
     /// Computed by the problem loader or a builtin: geometry, the friction table, ...
-    Computed { by: String, detail: Option<String> },
+    Computed {
+        /// What computed it (`geometry`, `friction table`).
+        by: String,
+        /// More about how, if anything.
+        detail: Option<String>,
+    },
     /// A default, with the reason it applies.
-    Default { reason: String },
+    Default {
+        /// Why the default applies.
+        reason: String,
+    },
 }
 
 impl fmt::Display for Provenance {

@@ -3,8 +3,10 @@
 //!
 //! [`KnowledgeBase::build`] turns parsed files into the knowledge base: taxonomies (petgraph),
 //! compiled rules (in file order, then source order: the engine's declaration order), slot
-//! schemas, hands, materials and the friction table. Problems found here are [`Issue`]s located
-//! at a file and span.
+//! schemas, hands, materials and the friction table. Problems found here are diagnostics
+//! ([`dsl::diagnostic::code::BUILD`]) located in their files, like the checker's.
+
+#![warn(missing_docs)]
 
 pub mod embedded;
 pub mod library;
@@ -14,10 +16,10 @@ use std::collections::BTreeMap;
 use std::sync::Arc;
 
 use dsl::ast::{EntityKind, Item, SourceFile, Span};
+use dsl::diagnostic::{Diagnostic, Label, Severity, code};
+use dsl::source::FileId;
 use engine::text::expr_text;
-use engine::{
-    CompileEnv, LineIndex, Location, Program, Registry, RuleSource, SlotDisplay, constant,
-};
+use engine::{CompileEnv, LineIndex, Program, Registry, RuleSource, SlotDisplay, constant};
 use taxonomy::{Taxonomies, TaxonomyBlock};
 
 pub use library::{FrictionEntry, FrictionTable, KindSchema, LibraryEntity, LibraryFact, SlotInfo};
@@ -29,22 +31,14 @@ pub use load::{
 /// One file of the knowledge base, parsed.
 #[derive(Clone, Debug)]
 pub struct KbFile {
+    /// The file in the knowledge base's source map ([`KnowledgeBase::diagnostics`]).
+    pub id: FileId,
     /// Relative path as loaded (`rules/shape.rules`).
     pub path: String,
+    /// The file's text.
     pub text: String,
+    /// The file's syntax tree.
     pub ast: SourceFile,
-}
-
-/// A problem in the knowledge base found while building it, located in its file.
-#[derive(Clone, Debug, PartialEq, thiserror::Error)]
-#[error("{location}: {message}")]
-pub struct Issue {
-    pub file: String,
-    pub span: Span,
-    pub location: Location,
-    pub message: String,
-    /// Warnings do not stop loading.
-    pub warning: bool,
 }
 
 /// The loaded knowledge base.
@@ -59,27 +53,31 @@ pub struct KnowledgeBase {
     schema: BTreeMap<String, KindSchema>,
     /// How the schema's slots print, read from their types once.
     display: Arc<SlotDisplay>,
-    warnings: Vec<Issue>,
     /// Warnings of the checker and the build, pointing into `sources`.
     diagnostics: Vec<dsl::diagnostic::Diagnostic>,
     sources: dsl::source::SourceMap,
 }
 
 impl KnowledgeBase {
-    /// Builds a knowledge base from parsed files, in the order given. Errors stop the build;
-    /// warnings (a repeated friction pair) are kept in [`KnowledgeBase::warnings`].
-    pub fn build(files: Vec<KbFile>, registry: &Registry) -> Result<KnowledgeBase, Vec<Issue>> {
+    /// Builds a knowledge base from parsed files that checked clean, in the order given. Errors
+    /// stop the build; warnings (a repeated friction pair) are kept in the diagnostics.
+    fn build(files: Vec<KbFile>, registry: &Registry) -> Result<KnowledgeBase, Vec<Diagnostic>> {
         let lines: Vec<LineIndex> = files
             .iter()
             .map(|f| LineIndex::new(&f.path, &f.text))
             .collect();
-        let mut issues: Vec<Issue> = Vec::new();
-        let issue = |lines: &LineIndex, span: Span, message: String, warning: bool| Issue {
-            file: lines.file().to_string(),
-            span,
-            location: lines.locate(span.start),
-            message,
-            warning,
+        let mut issues: Vec<Diagnostic> = Vec::new();
+        let issue = |file: FileId, span: Span, message: String, warning: bool| {
+            let (severity, code) = if warning {
+                (Severity::Warning, code::BUILD_WARNING)
+            } else {
+                (Severity::Error, code::BUILD)
+            };
+            Diagnostic::new(severity, code, message).with_label(Label::primary(
+                file,
+                span,
+                String::new(),
+            ))
         };
 
         // Taxonomies first: rules and libraries name their nodes.
@@ -98,24 +96,12 @@ impl KnowledgeBase {
             Ok(t) => Arc::new(t),
             Err(errs) => {
                 for e in errs {
-                    let (file, span) = e
-                        .location()
-                        .map(|(f, s)| (f.to_string(), s))
-                        .unwrap_or_default();
-                    let li = lines.iter().find(|l| **l.file() == *file);
-                    issues.push(match li {
-                        Some(li) => issue(li, span, e.to_string(), false),
-                        None => Issue {
-                            file,
-                            span,
-                            location: Location {
-                                file: "".into(),
-                                line: 0,
-                                col: 0,
-                            },
-                            message: e.to_string(),
-                            warning: false,
-                        },
+                    let at = e.location().and_then(|(name, span)| {
+                        files.iter().find(|f| f.path == name).map(|f| (f.id, span))
+                    });
+                    issues.push(match at {
+                        Some((file, span)) => issue(file, span, e.to_string(), false),
+                        None => Diagnostic::error(code::BUILD, e.to_string()),
                     });
                 }
                 Arc::new(Taxonomies::default())
@@ -127,7 +113,11 @@ impl KnowledgeBase {
         for (f, li) in files.iter().zip(lines.iter()) {
             for item in &f.ast.items {
                 if let Item::Rule(r) = item {
-                    srcs.push(RuleSource { lines: li, decl: r });
+                    srcs.push(RuleSource {
+                        file: f.id,
+                        lines: li,
+                        decl: r,
+                    });
                 }
             }
         }
@@ -135,13 +125,7 @@ impl KnowledgeBase {
         let program = match Program::compile(&srcs, &env) {
             Ok(p) => Some(p),
             Err(errs) => {
-                issues.extend(errs.into_iter().map(|e| Issue {
-                    file: e.file,
-                    span: e.span,
-                    location: e.location,
-                    message: e.message,
-                    warning: false,
-                }));
+                issues.extend(errs);
                 None
             }
         };
@@ -168,7 +152,7 @@ impl KnowledgeBase {
                                     location: li.locate(p.span.start),
                                 }),
                                 Err(err) => issues.push(issue(
-                                    li,
+                                    f.id,
                                     err.span,
                                     format!("`{}`: {}", p.key.name, err.message),
                                     false,
@@ -190,7 +174,7 @@ impl KnowledgeBase {
                         if let Some(first) = map.get(&e.name.name) {
                             let first: &LibraryEntity = first;
                             issues.push(issue(
-                                li,
+                                f.id,
                                 e.name.span,
                                 format!(
                                     "{} `{}` is declared twice (first at {})",
@@ -213,7 +197,7 @@ impl KnowledgeBase {
                             };
                             let Some(mu) = mu.filter(|m| m.is_finite() && *m >= 0.0) else {
                                 issues.push(issue(
-                                    li,
+                                    f.id,
                                     pair.mu.span,
                                     "a friction coefficient is a plain number >= 0".into(),
                                     false,
@@ -229,7 +213,7 @@ impl KnowledgeBase {
                             };
                             if let Err(first) = friction.insert(entry) {
                                 issues.push(issue(
-                                    li,
+                                    f.id,
                                     pair.span,
                                     format!(
                                         "friction pair {}, {} is already in table `{}` at {} (mu {}); keeping that one",
@@ -268,8 +252,8 @@ impl KnowledgeBase {
             }
         }
 
-        let (errors, warnings): (Vec<Issue>, Vec<Issue>) =
-            issues.into_iter().partition(|i| !i.warning);
+        let (errors, warnings): (Vec<Diagnostic>, Vec<Diagnostic>) =
+            issues.into_iter().partition(Diagnostic::is_error);
         let display = Arc::new(SlotDisplay::from_types(schema.values().flat_map(|k| {
             k.slots
                 .iter()
@@ -285,8 +269,7 @@ impl KnowledgeBase {
                 friction,
                 schema,
                 display,
-                warnings,
-                diagnostics: Vec::new(),
+                diagnostics: warnings,
                 sources: dsl::source::SourceMap::new(),
             }),
             _ => Err(errors),
@@ -298,6 +281,7 @@ impl KnowledgeBase {
         &self.files
     }
 
+    /// The taxonomies, built from the `taxonomy` blocks.
     pub fn taxonomies(&self) -> &Arc<Taxonomies> {
         &self.taxonomies
     }
@@ -322,14 +306,17 @@ impl KnowledgeBase {
         &self.hands
     }
 
+    /// A material of the library.
     pub fn material(&self, name: &str) -> Option<&LibraryEntity> {
         self.materials.get(name)
     }
 
+    /// Every material, by name.
     pub fn materials(&self) -> &BTreeMap<String, LibraryEntity> {
         &self.materials
     }
 
+    /// The friction table.
     pub fn friction(&self) -> &FrictionTable {
         &self.friction
     }
@@ -337,10 +324,5 @@ impl KnowledgeBase {
     /// The declared slots of an entity kind.
     pub fn schema(&self, kind: &str) -> Option<&KindSchema> {
         self.schema.get(kind)
-    }
-
-    /// Non-fatal findings of the build.
-    pub fn warnings(&self) -> &[Issue] {
-        &self.warnings
     }
 }

@@ -10,8 +10,11 @@ use engine::{Location, Value};
 /// One fact of a library entity, with where it is written.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LibraryFact {
+    /// The slot.
     pub slot: String,
+    /// Its value.
     pub value: Value,
+    /// Where it is written.
     pub location: Location,
 }
 
@@ -20,9 +23,13 @@ pub struct LibraryFact {
 pub struct LibraryEntity {
     /// `hand` or `material`.
     pub kind: String,
+    /// Its name.
     pub name: String,
+    /// Its doc comment, if written.
     pub doc: Option<String>,
+    /// Its facts, in source order.
     pub facts: Vec<LibraryFact>,
+    /// Where it is declared.
     pub location: Location,
 }
 
@@ -36,12 +43,15 @@ impl LibraryEntity {
 /// One pair of the friction table.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FrictionEntry {
+    /// One material of the pair.
     pub a: String,
+    /// The other material.
     pub b: String,
     /// Static coefficient of friction.
     pub mu: f64,
     /// The `friction` block it is in (`graspit`).
     pub table: String,
+    /// Where the pair is written.
     pub location: Location,
 }
 
@@ -82,10 +92,12 @@ impl FrictionTable {
         self.entries.values()
     }
 
+    /// The number of pairs.
     pub fn len(&self) -> usize {
         self.entries.len()
     }
 
+    /// True when there are no pairs.
     pub fn is_empty(&self) -> bool {
         self.entries.is_empty()
     }
@@ -94,22 +106,29 @@ impl FrictionTable {
 /// One declared slot.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SlotInfo {
+    /// The slot's name.
     pub name: String,
     /// The type as written: `length`, `one_of(low, medium, high)`, `list(node)`.
     pub ty: String,
+    /// Its doc comment, if written.
     pub doc: Option<String>,
+    /// Where it is declared.
     pub location: Location,
 }
 
 /// The schema of one entity kind (a `slots` block; several blocks of one kind merge).
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct KindSchema {
+    /// The entity kind (`object`, `hand`).
     pub kind: String,
+    /// The first block's doc comment, if written.
     pub doc: Option<String>,
+    /// The slots, in declaration order.
     pub slots: Vec<SlotInfo>,
 }
 
 impl KindSchema {
+    /// The declared slot with this name.
     pub fn slot(&self, name: &str) -> Option<&SlotInfo> {
         self.slots.iter().find(|s| s.name == name)
     }

@@ -6,7 +6,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use dsl::check::{CheckEnv, CheckInput, check};
-use dsl::diagnostic::{self, Diagnostic, Label, Severity};
+use dsl::diagnostic::{self, Diagnostic};
 use dsl::parse;
 use dsl::source::{FileKind, SourceMap};
 use dsl::workspace::collect_files;
@@ -15,9 +15,9 @@ use engine::Registry;
 use super::{KbFile, KnowledgeBase};
 
 /// The code of a problem found while building the knowledge base after it checked clean.
-pub const KB_ERROR: &str = "E0900";
+pub const KB_ERROR: &str = diagnostic::code::BUILD;
 /// The code of a non-fatal finding of the build (a repeated friction pair).
-pub const KB_WARNING: &str = "W0900";
+pub const KB_WARNING: &str = diagnostic::code::BUILD_WARNING;
 
 /// The extensions a knowledge base is made of.
 pub const KB_EXTENSIONS: [&str; 3] = ["tax", "rules", "facts"];
@@ -26,7 +26,9 @@ pub const KB_EXTENSIONS: [&str; 3] = ["tax", "rules", "facts"];
 /// files they point into.
 #[derive(Debug)]
 pub struct KbError {
+    /// The findings, sorted by file and position.
     pub diagnostics: Vec<Diagnostic>,
+    /// The files they point into.
     pub sources: SourceMap,
     /// Set when files could not be read at all.
     pub io: Option<String>,
@@ -203,42 +205,25 @@ impl KnowledgeBase {
                 io: None,
             });
         }
-        let ids: Vec<_> = parsed.iter().map(|(id, _, _)| *id).collect();
         let kb_files: Vec<KbFile> = files
             .into_iter()
             .zip(parsed)
-            .map(|((path, text), (_, _, p))| KbFile {
+            .map(|((path, text), (id, _, p))| KbFile {
+                id,
                 path,
                 text,
                 ast: p.ast,
             })
             .collect();
-        let names: Vec<String> = kb_files.iter().map(|f| f.path.clone()).collect();
-        let to_diag = |i: &super::Issue| {
-            let id = names
-                .iter()
-                .position(|n| *n == i.file)
-                .and_then(|p| ids.get(p).copied());
-            let (sev, code) = if i.warning {
-                (Severity::Warning, KB_WARNING)
-            } else {
-                (Severity::Error, KB_ERROR)
-            };
-            let d = Diagnostic::new(sev, code, i.message.clone());
-            match id {
-                Some(id) => d.with_label(Label::primary(id, i.span, String::new())),
-                None => d,
-            }
-        };
         match KnowledgeBase::build(kb_files, registry) {
             Ok(mut kb) => {
+                diagnostics.append(&mut kb.diagnostics);
                 kb.diagnostics = diagnostics;
-                kb.diagnostics.extend(kb.warnings.iter().map(to_diag));
                 kb.sources = sources;
                 Ok(kb)
             }
-            Err(issues) => {
-                diagnostics.extend(issues.iter().map(to_diag));
+            Err(errors) => {
+                diagnostics.extend(errors);
                 diagnostic::sort(&mut diagnostics);
                 Err(KbError {
                     diagnostics,

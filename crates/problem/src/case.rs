@@ -99,8 +99,9 @@ pub struct CaseEnv<'a> {
     pub run: &'a RunOptions,
 }
 
-/// Runs a case: loads its problem, infers, checks each expectation. Never panics on bad input:
-/// a problem that cannot load is reported in [`CaseOutcome::error`].
+/// Runs a case of a file that checked clean ([`run_case_file`] checks first): loads its
+/// problem, infers, checks each expectation. Never panics on bad input: a problem that cannot
+/// load is reported in [`CaseOutcome::error`].
 pub fn run_case(
     file: &str,
     text: &str,
@@ -337,22 +338,60 @@ impl CaseFile {
 #[derive(Debug)]
 pub struct CaseFileReport {
     pub cases: Vec<CaseOutcome>,
-    /// Each broken item, rendered like a compiler's diagnostic.
+    /// Each error of parsing or checking, rendered like a compiler's diagnostic (a case with
+    /// an error in it does not run).
     pub syntax_errors: Vec<String>,
 }
 
-/// Parses a case file and runs each of its cases.
+/// Parses a case file, checks it against the knowledge base and runs each of its cases that
+/// checked clean: the engine compiles only checked expressions.
 pub fn run_case_file(file: &CaseFile, env: &CaseEnv<'_>) -> CaseFileReport {
     let name = file.path.display().to_string();
     let mut sources = dsl::source::SourceMap::new();
+    let kb_ids: Vec<_> = env
+        .kb
+        .files()
+        .iter()
+        .map(|f| sources.add(f.path.clone(), f.text.clone()))
+        .collect();
     let id = sources.add(name.clone(), file.text.clone());
     let parsed = dsl::parse(id, &file.text);
-    let errors: Vec<_> = parsed
+    let mut inputs: Vec<dsl::check::CheckInput<'_>> = env
+        .kb
+        .files()
+        .iter()
+        .zip(&kb_ids)
+        .map(|(f, fid)| dsl::check::CheckInput {
+            file: *fid,
+            kind: dsl::source::FileKind::from_name(&f.path),
+            ast: &f.ast,
+        })
+        .collect();
+    inputs.push(dsl::check::CheckInput {
+        file: id,
+        kind: dsl::source::FileKind::from_name(&name),
+        ast: &parsed.ast,
+    });
+    let check_env = dsl::check::CheckEnv::with_builtins(env.registry.signatures());
+    let mut errors: Vec<_> = parsed
         .diagnostics
         .iter()
-        .filter(|d| d.is_error())
         .cloned()
+        .chain(
+            dsl::check::check(&inputs, &check_env)
+                .into_iter()
+                .filter(|d| d.file == Some(id)),
+        )
+        .filter(|d| d.is_error())
         .collect();
+    dsl::diagnostic::sort(&mut errors);
+    // A case with an error in it does not run; the others do.
+    let broken = |c: &CaseDecl| {
+        errors.iter().any(|d| {
+            d.primary()
+                .is_some_and(|l| l.span.start >= c.span.start && l.span.start < c.span.end)
+        })
+    };
     let syntax_errors = errors
         .iter()
         .map(|d| {
@@ -367,7 +406,9 @@ pub fn run_case_file(file: &CaseFile, env: &CaseEnv<'_>) -> CaseFileReport {
         .items
         .iter()
         .filter_map(|item| match item {
-            dsl::ast::Item::Case(c) => Some(run_case(&name, &file.text, c, base.as_deref(), env)),
+            dsl::ast::Item::Case(c) if !broken(c) => {
+                Some(run_case(&name, &file.text, c, base.as_deref(), env))
+            }
             _ => None,
         })
         .collect();
