@@ -147,7 +147,7 @@ pub struct WhyNot {
     pub reasons: Vec<WhyNotReason>,
     /// How the schema's slots print, for the failed conditions' actual and required values.
     #[serde(skip)]
-    pub display: std::sync::Arc<super::shown::SlotDisplay>,
+    pub display: std::sync::Arc<super::slot_display::SlotDisplay>,
 }
 
 /// One side of a comparison.

@@ -252,7 +252,7 @@ pub struct Inference {
     /// How the schema's slots print (`percent` slots as `90%`): for renderers that show values
     /// the trace holds without their slot (why-not's actual against required). Not serialised.
     #[serde(skip)]
-    pub display: std::sync::Arc<super::shown::SlotDisplay>,
+    pub display: std::sync::Arc<super::slot_display::SlotDisplay>,
 }
 
 /// The nodes a hand's `realises` or `approximates` list names, in any taxonomy, as (taxonomy

@@ -22,7 +22,7 @@ mod ir;
 mod memory;
 pub mod render;
 mod run;
-mod shown;
+mod slot_display;
 pub mod text;
 mod trace;
 mod value;
@@ -36,7 +36,7 @@ pub use inference::{
 };
 pub use ir::{CompiledExpr, Program, Rule};
 pub use run::{EngineError, Input, InputEntity, InputFact, Note, RunOptions, Session, run};
-pub use shown::{Shown, SlotDisplay};
+pub use slot_display::{Shown, SlotDisplay};
 pub use trace::{
     CallRecord, Effect, Evidence, FactView, Failure, FailureDetail, Firing, RuleReport, Trace,
 };

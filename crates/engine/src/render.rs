@@ -7,7 +7,7 @@ use units::format_number;
 
 use super::explain::{Comparison, Side, Why, WhyNot, WhyNotReason};
 use super::inference::{EvidenceItem, Inference, Realisation};
-use super::shown::SlotDisplay;
+use super::slot_display::SlotDisplay;
 use super::trace::{Effect, Failure, FailureDetail, Firing};
 use super::value::NodeRef;
 
@@ -80,7 +80,7 @@ impl FailureDetail {
                 required,
             } => {
                 let shown = match display.of_fact(lhs) {
-                    super::shown::Shown::Plain => display.of_fact(rhs),
+                    super::slot_display::Shown::Plain => display.of_fact(rhs),
                     s => s,
                 };
                 write!(f, "{lhs} is {}, needs {op} {rhs}", shown.text(actual))?;

@@ -31,7 +31,7 @@ use super::ir::{
     ActionKind, CExpr, CompiledExpr, CondKind, NodeTarget, NotePart, Program, ReadKey, Sym,
 };
 use super::memory::{FactId, Memory};
-use super::shown::{Shown, SlotDisplay};
+use super::slot_display::{Shown, SlotDisplay};
 use super::trace::{CallRecord, Effect, FactView, Failure, FailureDetail, Firing};
 use super::value::{Name, Provenance, Value};
 

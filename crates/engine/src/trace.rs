@@ -5,7 +5,7 @@
 
 use serde::Serialize;
 
-use super::shown::Shown;
+use super::slot_display::Shown;
 use super::value::{EntityRef, Location, Name, NodeRef, Provenance, Value};
 
 /// A fact as it stood when read (or at the end of inference, in [`super::Inference::facts`]).
