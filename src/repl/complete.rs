@@ -2,7 +2,8 @@
 //! cursor: command names first on a line; taxonomy nodes after `why`, `why-not`, `compare` and
 //! `taxonomy` (`cutkosky.` then the node names); slots after `object.`, `task.`, ... (from the
 //! schema), and a slot's allowed values after `set ENTITY.SLOT =`; hand names after `hand `; rule
-//! names after `rules `; file paths after `load ` and `report `.
+//! names after `rules `; file paths after `load ` and `report `; `known(` in a rule, and facts
+//! inside it.
 
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -23,6 +24,7 @@ pub struct Vocabulary {
     pub slots: BTreeMap<String, Vec<(String, Ty)>>,
     /// Library hands.
     pub hands: Vec<String>,
+    /// Rule names, for `rules NAME`.
     pub rules: Vec<String>,
 }
 
@@ -238,8 +240,45 @@ pub fn complete(v: &Vocabulary, line: &str, pos: usize) -> (usize, Vec<String>) 
                     v.facts_for(word, None)
                 }
             }
+            // `known(` takes a fact: the kinds, then their slots.
+            _ if before[..start].ends_with("known(") => v.facts_for(word, None),
+            // A rule's condition may ask whether a fact is known at all.
+            "rule" if !word.is_empty() && "known".starts_with(word) => vec!["known(".to_string()],
             _ => Vec::new(),
         }
     };
     (start, candidates)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn vocabulary() -> Vocabulary {
+        let mut v = Vocabulary::default();
+        v.slots.insert(
+            "task".into(),
+            vec![("lift".into(), Ty::Bool), ("load".into(), Ty::Bool)],
+        );
+        v.slots
+            .insert("object".into(), vec![("mass".into(), Ty::Bool)]);
+        v
+    }
+
+    #[test]
+    fn known_in_a_rule_and_facts_inside_it() {
+        let v = vocabulary();
+        let line = "rule r \"x\"\nwhen\n  kn";
+        assert_eq!(
+            complete(&v, line, line.len()),
+            (line.len() - 2, vec!["known(".into()])
+        );
+        let line = "rule r \"x\" when not known(ta";
+        assert_eq!(complete(&v, line, line.len()).1, ["task."]);
+        let line = "rule r \"x\" when known(task.l";
+        assert_eq!(complete(&v, line, line.len()).1, ["task.lift", "task.load"]);
+        // Not a command, and not outside rules.
+        assert!(!complete(&v, "kn", 2).1.contains(&"known(".to_string()));
+        assert!(complete(&v, "why kn", 6).1.is_empty());
+    }
 }
