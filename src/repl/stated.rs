@@ -18,7 +18,7 @@ use crate::dsl::parse;
 use crate::dsl::source::{FileId, SourceMap};
 use crate::engine::{InputEntity, LineIndex, Location, Provenance, Value};
 use crate::kb::KnowledgeBase;
-use crate::problem::{DEFAULT_FRICTION, LoadOptions, Problem, ProblemError, problem_diagnostic};
+use crate::problem::{LoadOptions, Problem, ProblemError, friction_for, problem_diagnostic};
 use crate::units::{Dim, Quantity};
 
 /// The name of the composed text inside the loader (never shown: locations are mapped back).
@@ -296,7 +296,11 @@ pub(crate) fn build_problem(
 
 fn failure(composed: &Composed, e: &ProblemError) -> BuildFailure {
     let span = match e {
-        ProblemError::Invalid { span, .. } | ProblemError::Geometry { span, .. } => *span,
+        ProblemError::Invalid { diagnostic, .. } => match diagnostic.primary() {
+            Some(l) => l.span,
+            None => return BuildFailure::Message(e.to_string()),
+        },
+        ProblemError::Geometry { span, .. } => *span,
         ProblemError::UnknownHand { .. } => return BuildFailure::Message(e.to_string()),
     };
     let Some((seg, _)) = composed.map_span(span) else {
@@ -425,36 +429,12 @@ fn refresh_friction(problem: &mut Problem, kb: &KnowledgeBase) {
     if given {
         return;
     }
-    let (mu, prov, note) = match (&pad, &material) {
-        (Some(p), Some(m)) => match kb.friction().lookup(p, m) {
-            Some(e) => (
-                e.mu,
-                Provenance::Computed {
-                    by: format!("friction table {}", e.table),
-                    detail: Some(format!("{p} on {m} ({})", e.location)),
-                },
-                None,
-            ),
-            None => (
-                DEFAULT_FRICTION,
-                Provenance::Default {
-                    reason: format!("no friction pair {p}, {m} in the table"),
-                },
-                Some(format!(
-                    "the friction table has no pair {p}, {m}: hand.friction = {DEFAULT_FRICTION} assumed"
-                )),
-            ),
-        },
-        _ => (
-            DEFAULT_FRICTION,
-            Provenance::Default {
-                reason: "a material is missing".into(),
-            },
-            None,
-        ),
-    };
-    hand.set("friction", Value::scalar(mu), prov);
-    if let Some(n) = note {
+    let choice = friction_for(kb, pad.as_deref(), material.as_deref());
+    hand.set("friction", Value::scalar(choice.mu), choice.provenance);
+    // The loader noted a missing material already when the file was loaded.
+    if let Some(n) = choice.note
+        && !problem.notes.contains(&n)
+    {
         problem.notes.push(n);
     }
 }

@@ -79,8 +79,9 @@ pub enum PlanError {
 /// engine failed, or the plan did.
 #[derive(Debug, thiserror::Error)]
 pub enum PlanFileError {
-    #[error("{0}")]
-    Load(String),
+    /// The problem file did not load: its diagnostics, rendered like a compiler's.
+    #[error("{}", .0.render().trim_end())]
+    Load(Box<problem::LoadFailure>),
     #[error("inference: {0}")]
     Engine(#[from] engine::EngineError),
     #[error(transparent)]
@@ -94,7 +95,7 @@ pub fn plan_file(
     opts: &LoadOptions,
 ) -> Result<Plan, PlanFileError> {
     let loaded = load_file(path, kb, &builtins::registry(), opts)
-        .map_err(|f| PlanFileError::Load(f.render().trim_end().to_string()))?;
+        .map_err(|f| PlanFileError::Load(Box::new(f)))?;
     let inf = loaded.problem.infer(kb, &RunOptions::default())?;
     Ok(plan(&loaded.problem, &inf)?)
 }

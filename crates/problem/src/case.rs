@@ -303,6 +303,23 @@ pub fn run_case(
     outcome
 }
 
+/// Why the `.case` files could not be collected.
+#[derive(Debug, thiserror::Error)]
+pub enum CaseFileError {
+    /// A path given does not exist or a folder could not be listed.
+    #[error(transparent)]
+    Find(#[from] dsl::workspace::WorkspaceError),
+    /// A case file was found but could not be read.
+    #[error("cannot read {}: {source}", path.display())]
+    Read {
+        /// The file.
+        path: std::path::PathBuf,
+        /// What the system said.
+        #[source]
+        source: std::io::Error,
+    },
+}
+
 /// One `.case` file, read.
 #[derive(Clone, Debug)]
 pub struct CaseFile {
@@ -313,18 +330,19 @@ pub struct CaseFile {
 impl CaseFile {
     /// Every `.case` file under `paths` (files are taken as given; folders are searched),
     /// sorted.
-    pub fn collect(paths: &[std::path::PathBuf]) -> Result<Vec<CaseFile>, String> {
+    pub fn collect(paths: &[std::path::PathBuf]) -> Result<Vec<CaseFile>, CaseFileError> {
         let mut files = Vec::new();
         for p in paths {
-            let found = dsl::workspace::collect_files(std::slice::from_ref(p))
-                .map_err(|e| e.to_string())?;
+            let found = dsl::workspace::collect_files(std::slice::from_ref(p))?;
             let is_dir = p.is_dir();
             for f in found {
                 if is_dir && f.extension().and_then(|e| e.to_str()) != Some("case") {
                     continue;
                 }
-                let text = std::fs::read_to_string(&f)
-                    .map_err(|e| format!("cannot read {}: {e}", f.display()))?;
+                let text = std::fs::read_to_string(&f).map_err(|source| CaseFileError::Read {
+                    path: f.clone(),
+                    source,
+                })?;
                 files.push(CaseFile { path: f, text });
             }
         }

@@ -60,9 +60,13 @@ pub struct Loaded {
 /// Turns a loader error into a diagnostic in `file`.
 pub fn problem_diagnostic(e: &ProblemError, file: FileId) -> Diagnostic {
     match e {
-        ProblemError::Invalid { span, message, .. } => {
-            Diagnostic::new(Severity::Error, code::TYPE, message.clone())
-                .with_label(Label::primary(file, *span, String::new()))
+        ProblemError::Invalid { diagnostic, .. } => {
+            let mut d = (**diagnostic).clone();
+            for l in &mut d.labels {
+                l.file = file;
+            }
+            d.file = Some(file);
+            d
         }
         ProblemError::Geometry { span, source, .. } => {
             Diagnostic::new(Severity::Error, code::VALUE_RANGE, source.to_string())

@@ -26,6 +26,8 @@ use std::any::Any;
 use std::path::{Path, PathBuf};
 
 use dsl::ast::{CaseDecl, EntityDecl, EntityKind, ExprKind, Item, Property, SourceFile, Span};
+use dsl::diagnostic::{Diagnostic, Label, code};
+use dsl::source::FileId;
 use dsl::suggest::closest;
 use engine::{
     EngineError, Inference, Input, InputEntity, LineIndex, Location, Provenance, RunOptions,
@@ -35,10 +37,16 @@ use geometry::{GeometryError, ObjectModel};
 use kb::{FrictionTable, KnowledgeBase, LibraryEntity};
 use units::{Dim, Quantity};
 
-pub use case::{CaseEnv, CaseFile, CaseFileReport, CaseOutcome, Check, run_case, run_case_file};
+pub use case::{
+    CaseEnv, CaseFile, CaseFileError, CaseFileReport, CaseOutcome, Check, run_case, run_case_file,
+};
 pub use file::{LoadFailure, Loaded, load_file, problem_diagnostic};
 pub use object::AS_GIVEN;
 pub use resting::{StablePose, stable_poses};
+
+/// The file the labels of a [`ProblemError::Invalid`] point into until the error is placed in a
+/// source map: the loader reads one text and does not know its id there.
+pub const PROBLEM_FILE: FileId = FileId(0);
 
 /// Friction assumed when the table has no entry for the pair (rules/schema.facts).
 pub const DEFAULT_FRICTION: f64 = 0.5;
@@ -57,13 +65,15 @@ pub struct LoadOptions {
 /// Why a problem could not be loaded.
 #[derive(Debug, thiserror::Error)]
 pub enum ProblemError {
-    /// Something wrong in the problem's text, at a span.
-    #[error("{location}: {message}")]
+    /// Something wrong in the problem's text: a coded diagnostic whose labels point into the
+    /// problem's file as [`PROBLEM_FILE`] ([`problem_diagnostic`] places it in a source map),
+    /// and the line and column where it starts.
+    #[error("{location}: error[{}]: {}", diagnostic.code, diagnostic.message)]
     Invalid {
-        file: String,
-        span: Span,
+        /// Where the primary label starts.
         location: Location,
-        message: String,
+        /// The message, its code and its labels.
+        diagnostic: Box<Diagnostic>,
     },
     /// The object's geometry could not be built.
     #[error("{location}: {source}")]
@@ -118,13 +128,33 @@ pub(crate) struct Ctx<'a> {
     pub kb: &'a KnowledgeBase,
 }
 
-impl Ctx<'_> {
+impl<'a> Ctx<'a> {
+    fn new(
+        file: &'a str,
+        lines: &'a LineIndex,
+        base_dir: Option<&'a Path>,
+        kb: &'a KnowledgeBase,
+    ) -> Ctx<'a> {
+        Ctx {
+            file,
+            lines,
+            base_dir,
+            kb,
+        }
+    }
+
+    /// A type or value error at `span` (code E0203, as the checker reports a value of the wrong
+    /// kind).
     pub fn invalid(&self, span: Span, message: impl Into<String>) -> ProblemError {
         ProblemError::Invalid {
-            file: self.file.to_string(),
-            span,
             location: self.lines.locate(span.start),
-            message: message.into(),
+            diagnostic: Box::new(
+                Diagnostic::error(code::TYPE, message).with_label(Label::primary(
+                    PROBLEM_FILE,
+                    span,
+                    String::new(),
+                )),
+            ),
         }
     }
 
@@ -172,12 +202,7 @@ impl Problem {
         opts: &LoadOptions,
     ) -> Result<Problem, ProblemError> {
         let lines = LineIndex::new(file, text);
-        let ctx = Ctx {
-            file,
-            lines: &lines,
-            base_dir,
-            kb,
-        };
+        let ctx = Ctx::new(file, &lines, base_dir, kb);
         let mut entities = Vec::new();
         for item in &ast.items {
             match item {
@@ -209,12 +234,7 @@ impl Problem {
         opts: &LoadOptions,
     ) -> Result<Problem, ProblemError> {
         let lines = LineIndex::new(file, text);
-        let ctx = Ctx {
-            file,
-            lines: &lines,
-            base_dir,
-            kb,
-        };
+        let ctx = Ctx::new(file, &lines, base_dir, kb);
         Problem::from_entities(&ctx, &case.name.value, &case.entities, opts)
     }
 
@@ -448,26 +468,51 @@ fn friction(kb: &KnowledgeBase, input: &mut Input, notes: &mut Vec<String>) {
     let pad = hand
         .get("pad_material")
         .and_then(|v| v.as_text().map(str::to_string));
-    let (mu, prov) = match (&pad, &material) {
+    let choice = friction_for(kb, pad.as_deref(), material.as_deref());
+    notes.extend(choice.note);
+    hand.set("friction", Value::scalar(choice.mu), choice.provenance);
+}
+
+/// The friction between a hand's pads and an object, and where it came from.
+#[derive(Clone, Debug, PartialEq)]
+pub struct FrictionChoice {
+    /// The coefficient of static friction.
+    pub mu: f64,
+    /// The table entry it came from, or why the default was taken.
+    pub provenance: Provenance,
+    /// What a report should say when the default was taken.
+    pub note: Option<String>,
+}
+
+/// hand.friction for `pad` material on `material`: the friction table's entry, or
+/// [`DEFAULT_FRICTION`] with the reason when the pair is not in the table or a material is not
+/// known.
+pub fn friction_for(
+    kb: &KnowledgeBase,
+    pad: Option<&str>,
+    material: Option<&str>,
+) -> FrictionChoice {
+    let assumed = |reason: String, note: String| FrictionChoice {
+        mu: DEFAULT_FRICTION,
+        provenance: Provenance::Default { reason },
+        note: Some(note),
+    };
+    match (pad, material) {
         (Some(p), Some(m)) => match kb.friction().lookup(p, m) {
-            Some(e) => (
-                e.mu,
-                Provenance::Computed {
+            Some(e) => FrictionChoice {
+                mu: e.mu,
+                provenance: Provenance::Computed {
                     by: format!("friction table {}", e.table),
                     detail: Some(format!("{p} on {m} ({})", e.location)),
                 },
-            ),
-            None => {
-                notes.push(format!(
+                note: None,
+            },
+            None => assumed(
+                format!("no friction pair {p}, {m} in the table"),
+                format!(
                     "the friction table has no pair {p}, {m}: hand.friction = {DEFAULT_FRICTION} assumed"
-                ));
-                (
-                    DEFAULT_FRICTION,
-                    Provenance::Default {
-                        reason: format!("no friction pair {p}, {m} in the table"),
-                    },
-                )
-            }
+                ),
+            ),
         },
         _ => {
             let missing = if pad.is_none() {
@@ -475,18 +520,12 @@ fn friction(kb: &KnowledgeBase, input: &mut Input, notes: &mut Vec<String>) {
             } else {
                 "the object has no material"
             };
-            notes.push(format!(
-                "{missing}: hand.friction = {DEFAULT_FRICTION} assumed"
-            ));
-            (
-                DEFAULT_FRICTION,
-                Provenance::Default {
-                    reason: missing.to_string(),
-                },
+            assumed(
+                missing.to_string(),
+                format!("{missing}: hand.friction = {DEFAULT_FRICTION} assumed"),
             )
         }
-    };
-    hand.set("friction", Value::scalar(mu), prov);
+    }
 }
 
 fn lengths3(ctx: &Ctx<'_>, v: &Value, span: Span, what: &str) -> Result<[f64; 3], ProblemError> {
