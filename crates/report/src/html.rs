@@ -7,7 +7,10 @@ use std::fmt::Write as _;
 
 use super::format::{belief, cf, deg, num, xml, xml_rich};
 use super::markdown::{object_name, tree_text};
-use super::model::{FiringRow, PlanPart, Report};
+use super::model::{
+    ALTERNATIVE_COLUMNS, CONTACT_COLUMNS, FiringRow, PlanPart, RANKING_COLUMNS, REJECTION_COLUMNS,
+    Report, SCORE_COLUMNS,
+};
 use super::svg;
 
 const CSS: &str = r#"
@@ -373,11 +376,7 @@ pub fn render(r: &Report) -> String {
             ]
         })
         .collect();
-    table(
-        &mut o,
-        &["rank", "grasp", "belief", "hand", "status"],
-        &rows,
-    );
+    table(&mut o, &RANKING_COLUMNS, &rows);
     o.push_str("</section>\n");
 
     match &r.plan {
@@ -428,16 +427,7 @@ fn plan_sections(o: &mut String, r: &Report, p: &PlanPart) {
                 ]
             })
             .collect();
-        table(
-            o,
-            &[
-                "finger",
-                "contact (world)",
-                "normal, into the object",
-                "patch",
-            ],
-            &rows,
-        );
+        table(o, &CONTACT_COLUMNS, &rows);
     }
     if let Some(v) = &p.views {
         figure(
@@ -458,14 +448,7 @@ fn plan_sections(o: &mut String, r: &Report, p: &PlanPart) {
             &svg::force_angle::render(fa, "fa"),
             "After the seed's figures 6-7 (Fearing 1986): as the part turns by beta, both force angles fall by beta. A finger sticks while its angle lies in the green band |alpha| <= phi = atan mu; in the blue window both stick. The dots are the grip as planned (beta = 0).",
         );
-        let window = match fa.window {
-            Some([lo, hi]) => format!(
-                "both fingers stick while the part turns between {} and {}",
-                deg(lo),
-                deg(hi)
-            ),
-            None => "no rotation lets both fingers stick: the part keeps rolling".to_string(),
-        };
+        let window = fa.window_text();
         let _ = writeln!(
             o,
             "<p>The faces meet at psi = {}; mu = {}, so phi = {}. At the grip alpha1 = {} and alpha2 = {}; {}. {}.</p>",
@@ -523,11 +506,7 @@ fn plan_sections(o: &mut String, r: &Report, p: &PlanPart) {
                     ]
                 })
                 .collect();
-            table(
-                o,
-                &["term", "criterion", "value", "weight", "contribution"],
-                &rows,
-            );
+            table(o, &SCORE_COLUMNS, &rows);
         }
         o.push_str("</section>\n");
     }
@@ -556,14 +535,8 @@ fn plan_sections(o: &mut String, r: &Report, p: &PlanPart) {
 
     let rj = &p.rejections;
     section_open(o, "rejected", "Rejected candidates");
-    let funnel: Vec<String> = rj
-        .funnel
-        .iter()
-        .filter(|kv| kv.value != "0")
-        .map(|kv| format!("{} {}", kv.value, kv.key))
-        .collect();
-    if !funnel.is_empty() {
-        let _ = writeln!(o, "<p>Candidates: {}.</p>", esc(&funnel.join(", ")));
+    if let Some(funnel) = rj.funnel_text() {
+        let _ = writeln!(o, "<p>Candidates: {}.</p>", esc(&funnel));
     }
     if rj.rows.is_empty() {
         o.push_str("<p>No candidate was rejected.</p>\n");
@@ -584,7 +557,7 @@ fn plan_sections(o: &mut String, r: &Report, p: &PlanPart) {
                 ]
             })
             .collect();
-        table(o, &["reason", "count", "meaning", "first example"], &rows);
+        table(o, &REJECTION_COLUMNS, &rows);
     }
     if let Some(t) = &rj.third_finger {
         let _ = writeln!(o, "<p>{}</p>", esc(t));
@@ -606,11 +579,7 @@ fn plan_sections(o: &mut String, r: &Report, p: &PlanPart) {
                 ]
             })
             .collect();
-        table(
-            o,
-            &["rank", "score", "g", "v_a", "v_o", "opening", "squeeze"],
-            &rows,
-        );
+        table(o, &ALTERNATIVE_COLUMNS, &rows);
     }
     o.push_str("</section>\n");
 }

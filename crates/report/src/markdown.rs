@@ -7,7 +7,10 @@
 use std::fmt::Write as _;
 
 use super::format::{belief, cf, deg, md, md_code, md_rich, num};
-use super::model::{FiringRow, NodeState, Report, Tree};
+use super::model::{
+    ALTERNATIVE_COLUMNS, CONTACT_COLUMNS, FiringRow, NodeState, RANKING_COLUMNS, REJECTION_COLUMNS,
+    Report, SCORE_COLUMNS, Tree,
+};
 use super::svg;
 
 /// How to write the Markdown.
@@ -350,11 +353,7 @@ pub fn render(r: &Report, opts: &MarkdownOptions) -> Markdown {
             ]
         })
         .collect();
-    table(
-        &mut o,
-        &["rank", "grasp", "belief", "hand", "status"],
-        &rows,
-    );
+    table(&mut o, &RANKING_COLUMNS, &rows);
 
     match &r.plan {
         None => {
@@ -405,16 +404,7 @@ fn plan_sections(
             .iter()
             .map(|c| vec![md(&c.finger), md(&c.point), md(&c.normal), md(&c.area)])
             .collect();
-        table(
-            o,
-            &[
-                "finger",
-                "contact (world)",
-                "normal, into the object",
-                "patch",
-            ],
-            &rows,
-        );
+        table(o, &CONTACT_COLUMNS, &rows);
     }
     if let Some(v) = &p.views {
         figure(
@@ -441,14 +431,7 @@ fn plan_sections(
             "Force angles alpha1 and alpha2 against the rotation beta",
             svg::force_angle::render(fa, "fa"),
         );
-        let window = match fa.window {
-            Some([lo, hi]) => format!(
-                "both fingers stick while the part turns between {} and {}",
-                deg(lo),
-                deg(hi)
-            ),
-            None => "no rotation lets both fingers stick: the part keeps rolling".to_string(),
-        };
+        let window = fa.window_text();
         let _ = writeln!(
             o,
             "The faces meet at psi = {}; mu = {}, so a finger sticks while its force angle is within phi = {} of its face normal. At the grip alpha1 = {} and alpha2 = {}; {window}. {}.\n",
@@ -523,11 +506,7 @@ fn plan_sections(
                 ]
             })
             .collect();
-        table(
-            o,
-            &["term", "criterion", "value", "weight", "contribution"],
-            &rows,
-        );
+        table(o, &SCORE_COLUMNS, &rows);
     }
     if !p.phases.is_empty() {
         let _ = writeln!(o, "## Grasp phases\n");
@@ -541,14 +520,8 @@ fn plan_sections(
     }
     let rj = &p.rejections;
     let _ = writeln!(o, "## Rejected candidates\n");
-    let funnel: Vec<String> = rj
-        .funnel
-        .iter()
-        .filter(|kv| kv.value != "0")
-        .map(|kv| format!("{} {}", kv.value, kv.key))
-        .collect();
-    if !funnel.is_empty() {
-        let _ = writeln!(o, "Candidates: {}.\n", md(&funnel.join(", ")));
+    if let Some(funnel) = rj.funnel_text() {
+        let _ = writeln!(o, "Candidates: {}.\n", md(&funnel));
     }
     if rj.rows.is_empty() {
         let _ = writeln!(o, "No candidate was rejected.\n");
@@ -566,7 +539,7 @@ fn plan_sections(
                 ]
             })
             .collect();
-        table(o, &["reason", "count", "meaning", "first example"], &rows);
+        table(o, &REJECTION_COLUMNS, &rows);
     }
     if let Some(t) = &rj.third_finger {
         let _ = writeln!(o, "{}\n", md(t));
@@ -588,11 +561,7 @@ fn plan_sections(
                 ]
             })
             .collect();
-        table(
-            o,
-            &["rank", "score", "g", "v_a", "v_o", "opening", "squeeze"],
-            &rows,
-        );
+        table(o, &ALTERNATIVE_COLUMNS, &rows);
     }
 }
 

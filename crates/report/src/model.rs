@@ -5,6 +5,8 @@
 
 use serde::Serialize;
 
+use super::format::deg;
+
 /// One report.
 #[derive(Clone, Debug, Serialize)]
 pub struct Report {
@@ -412,4 +414,49 @@ pub struct AlternativeRow {
     pub closing: String,
     pub width: String,
     pub force: String,
+}
+
+/// The columns of the ranking table, the same in every renderer.
+pub const RANKING_COLUMNS: [&str; 5] = ["rank", "grasp", "belief", "hand", "status"];
+/// The columns of the contacts table.
+pub const CONTACT_COLUMNS: [&str; 4] = [
+    "finger",
+    "contact (world)",
+    "normal, into the object",
+    "patch",
+];
+/// The columns of the score table.
+pub const SCORE_COLUMNS: [&str; 5] = ["term", "criterion", "value", "weight", "contribution"];
+/// The columns of the rejections table.
+pub const REJECTION_COLUMNS: [&str; 4] = ["reason", "count", "meaning", "first example"];
+/// The columns of the alternatives table.
+pub const ALTERNATIVE_COLUMNS: [&str; 7] =
+    ["rank", "score", "g", "v_a", "v_o", "opening", "squeeze"];
+
+impl ForceAngle {
+    /// The rotations for which both fingers stick, in words.
+    pub fn window_text(&self) -> String {
+        match self.window {
+            Some([lo, hi]) => format!(
+                "both fingers stick while the part turns between {} and {}",
+                deg(lo),
+                deg(hi)
+            ),
+            None => "no rotation lets both fingers stick: the part keeps rolling".to_string(),
+        }
+    }
+}
+
+impl Rejections {
+    /// The stages of the candidate funnel that produced something, as `count stage` joined by
+    /// commas (`None` when every stage is empty).
+    pub fn funnel_text(&self) -> Option<String> {
+        let funnel: Vec<String> = self
+            .funnel
+            .iter()
+            .filter(|kv| kv.value != "0")
+            .map(|kv| format!("{} {}", kv.value, kv.key))
+            .collect();
+        (!funnel.is_empty()).then(|| funnel.join(", "))
+    }
 }

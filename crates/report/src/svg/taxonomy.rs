@@ -147,22 +147,18 @@ fn edge(svg: &mut Svg, parent: (f64, f64), child: (f64, f64), state: NodeState) 
     );
 }
 
-fn internal(svg: &mut Svg, n: &TreeNode, x: f64, y: f64) {
-    let (stroke, fill, text) = colours(n.state);
-    let w = text_width(&n.label, 11.0) + 14.0;
-    svg.group("", &tooltip(n));
+/// A node's box, `width` wide and centred on (x, y), with corners of radius `rx`: drawn bold in
+/// the state `bold`, dashed when the rules excluded the node.
+fn node_box(svg: &mut Svg, n: &TreeNode, x: f64, width: f64, y: f64, rx: u32, bold: NodeState) {
+    let (stroke, fill, _) = colours(n.state);
     svg.rect(
-        x - 0.5 * w,
+        x - 0.5 * width,
         y - 0.5 * BOX_H,
-        w,
+        width,
         BOX_H,
         &format!(
-            "rx=\"5\" fill=\"{fill}\" stroke=\"{stroke}\" stroke-width=\"{}\"{}",
-            if n.state == NodeState::OnPath {
-                "2"
-            } else {
-                "1"
-            },
+            "rx=\"{rx}\" fill=\"{fill}\" stroke=\"{stroke}\" stroke-width=\"{}\"{}",
+            if n.state == bold { "2" } else { "1" },
             if n.state == NodeState::Excluded {
                 " stroke-dasharray=\"4 3\""
             } else {
@@ -170,6 +166,13 @@ fn internal(svg: &mut Svg, n: &TreeNode, x: f64, y: f64) {
             }
         ),
     );
+}
+
+fn internal(svg: &mut Svg, n: &TreeNode, x: f64, y: f64) {
+    let (_, _, text) = colours(n.state);
+    let w = text_width(&n.label, 11.0) + 14.0;
+    svg.group("", &tooltip(n));
+    node_box(svg, n, x, w, y, 5, NodeState::OnPath);
     svg.text(
         x,
         y + 4.0,
@@ -180,30 +183,12 @@ fn internal(svg: &mut Svg, n: &TreeNode, x: f64, y: f64) {
 }
 
 fn leaf(svg: &mut Svg, n: &TreeNode, x: f64, y: f64) {
-    let (stroke, fill, text) = colours(n.state);
+    let (_, _, text) = colours(n.state);
     svg.group("", &tooltip(n));
     let head = n
         .number
         .map_or_else(|| "-".to_string(), |k| format!("#{k}"));
-    svg.rect(
-        x - 0.5 * LEAF_W,
-        y - 0.5 * BOX_H,
-        LEAF_W,
-        BOX_H,
-        &format!(
-            "rx=\"11\" fill=\"{fill}\" stroke=\"{stroke}\" stroke-width=\"{}\"{}",
-            if n.state == NodeState::Chosen {
-                "2"
-            } else {
-                "1"
-            },
-            if n.state == NodeState::Excluded {
-                " stroke-dasharray=\"4 3\""
-            } else {
-                ""
-            }
-        ),
-    );
+    node_box(svg, n, x, LEAF_W, y, 11, NodeState::Chosen);
     svg.text(
         x,
         y + 4.0,

@@ -347,30 +347,19 @@ fn legend(svg: &mut Svg, y: f64, views: &Views) {
         svg.text(x + 24.0, y + 4.0, &format!("fill=\"{INK}\""), label);
         x += 32.0 + text_width(label, 11.0) + 12.0;
     };
+    // A legend swatch: an 18 x 12 box centred on the line.
+    let swatch =
+        |style: String| move |s: &mut Svg, x: f64, y: f64| s.rect(x, y - 6.0, 18.0, 12.0, &style);
     item(
         svg,
-        &|s, x, y| {
-            s.rect(
-                x,
-                y - 6.0,
-                18.0,
-                12.0,
-                &format!("fill=\"{OBJECT_FILL}\" stroke=\"{OBJECT_LINE}\""),
-            )
-        },
+        &swatch(format!("fill=\"{OBJECT_FILL}\" stroke=\"{OBJECT_LINE}\"")),
         "object",
     );
     item(
         svg,
-        &|s, x, y| {
-            s.rect(
-                x,
-                y - 6.0,
-                18.0,
-                12.0,
-                &format!("fill=\"{HAND}\" fill-opacity=\"0.12\" stroke=\"{HAND}\" stroke-dasharray=\"6 3\""),
-            )
-        },
+        &swatch(format!(
+            "fill=\"{HAND}\" fill-opacity=\"0.12\" stroke=\"{HAND}\" stroke-dasharray=\"6 3\""
+        )),
         "fingers and palm",
     );
     let cone_label = format!(
