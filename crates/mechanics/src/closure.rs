@@ -101,6 +101,7 @@ pub fn nguyen_spatial(c1: &Contact, c2: &Contact, mu: f64) -> Result<NguyenTest,
 /// The linear-programme verdict on force closure.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct LpClosure {
+    /// Whether the wrenches positively span the wrench space (force closure).
     pub force_closure: bool,
     /// Rank of the wrenches.
     pub rank: usize,

@@ -65,6 +65,7 @@ pub struct PlanarContact {
 }
 
 impl PlanarContact {
+    /// A contact at `point` with inward normal `normal` (normalised when the contact is used).
     pub fn new(point: Point2<f64>, normal: Vector2<f64>) -> PlanarContact {
         PlanarContact { point, normal }
     }
@@ -103,9 +104,13 @@ pub fn torsion_coefficient(mu: f64, patch_radius: f64) -> f64 {
 /// A validated contact frame: unit inward normal `n`, unit tangents `t1`, `t2 = n x t1`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ContactFrame {
+    /// The contact point.
     pub point: Point3<f64>,
+    /// Unit inward normal `n`.
     pub normal: Vector3<f64>,
+    /// First unit tangent `t1`.
     pub t1: Vector3<f64>,
+    /// Second unit tangent `t2 = n x t1`.
     pub t2: Vector3<f64>,
 }
 
@@ -190,8 +195,11 @@ pub fn tangent_basis(
 /// A validated planar contact: unit inward normal and its tangent `t = rot90(n)`.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct PlanarFrame {
+    /// The contact point.
     pub point: Point2<f64>,
+    /// Unit inward normal.
     pub normal: Vector2<f64>,
+    /// Unit tangent `rot90(n)`.
     pub tangent: Vector2<f64>,
 }
 

@@ -34,10 +34,13 @@ use super::error::MechanicsError;
 /// One contact of a force-distribution problem.
 #[derive(Clone, Copy, Debug, PartialEq)]
 pub struct ForceContact {
+    /// The contact point.
     pub point: Point3<f64>,
     /// Inward normal (normalised on use).
     pub normal: Vector3<f64>,
+    /// Coulomb friction coefficient (>= 0).
     pub mu: f64,
+    /// How the contact transmits force.
     pub model: ContactModel,
     /// Patch radius (m), needed for soft contacts.
     pub patch_radius: Option<f64>,
@@ -76,12 +79,15 @@ pub enum Objective {
 /// A force-distribution problem.
 #[derive(Clone, Debug, PartialEq)]
 pub struct DistributionProblem {
+    /// The contacts that share the load.
     pub contacts: Vec<ForceContact>,
     /// Reference point of the torques (usually the centre of mass).
     pub center: Point3<f64>,
+    /// The wrench the contacts must balance.
     pub external: ExternalWrench,
     /// Upper bound on each normal force (N).
     pub max_normal: Option<f64>,
+    /// What the distribution minimises.
     pub objective: Objective,
 }
 
@@ -100,6 +106,7 @@ pub enum DistributionStatus {
 /// The force at one contact.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ContactForce {
+    /// Index of the contact in the problem.
     pub index: usize,
     /// Force on the object (N), world frame.
     pub force: [f64; 3],
@@ -119,7 +126,9 @@ pub struct ContactForce {
 pub struct Distribution {
     /// `socp` or `kumar_waldron`.
     pub method: &'static str,
+    /// Whether the method found a distribution.
     pub status: DistributionStatus,
+    /// Why not, when it did not.
     pub message: Option<String>,
     /// Per contact (empty unless solved).
     pub forces: Vec<ContactForce>,
@@ -154,7 +163,9 @@ impl Distribution {
 /// Both methods and how far the fast one is from the optimum.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct DistributionComparison {
+    /// The optimal distribution (second-order cone programme).
     pub optimal: Distribution,
+    /// Kumar & Waldron's fast distribution.
     pub fast: Distribution,
     /// `fast.objective - optimal.objective` (N) when both are solved.
     pub gap: Option<f64>,

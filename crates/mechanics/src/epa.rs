@@ -78,25 +78,39 @@ pub enum EpaOutcome<const D: usize> {
     /// The origin is inside: `lower <= epsilon <= upper` (the gap is within the tolerance for
     /// [`Goal::Epsilon`]); `direction` is the outward normal of the nearest facet.
     Interior {
+        /// Lower bound on epsilon.
         lower: f64,
+        /// Upper bound on epsilon.
         upper: f64,
+        /// Outward normal of the nearest facet.
         direction: SVector<f64, D>,
+        /// Iterations run.
         iterations: usize,
     },
     /// The origin is not inside (outside, or on the boundary within the tolerance): the body lies
     /// in `direction . x <= support` with `support <= tol`.
     NotInterior {
+        /// The separating direction.
         direction: SVector<f64, D>,
+        /// The body's support value in `direction` (at most the tolerance).
         support: f64,
+        /// Iterations run.
         iterations: usize,
     },
     /// The body is flat (lies in a hyperplane within the tolerance), so has no interior.
-    Degenerate { iterations: usize },
+    Degenerate {
+        /// Iterations run.
+        iterations: usize,
+    },
     /// An iteration or facet cap, or lost adjacency from rounding.
     Failed {
+        /// What stopped the solver.
         reason: &'static str,
+        /// Lower bound on epsilon when it stopped.
         lower: f64,
+        /// Upper bound on epsilon when it stopped.
         upper: f64,
+        /// Iterations run.
         iterations: usize,
     },
 }
@@ -312,16 +326,25 @@ pub enum HullOutcome<const D: usize> {
     /// tolerance, so the polytope is the body's hull: its vertices, its facets (`D` vertex ids
     /// each) and a point inside it.
     Complete {
+        /// The hull's vertices.
         vertices: Vec<SVector<f64, D>>,
+        /// The hull's facets, `D` vertex indices each.
         facets: Vec<[u32; D]>,
+        /// A point inside the hull.
         interior: SVector<f64, D>,
+        /// Iterations run.
         iterations: usize,
     },
     /// The body is flat (lies in a hyperplane within the tolerance): no interior, volume 0.
-    Degenerate { iterations: usize },
+    Degenerate {
+        /// Iterations run.
+        iterations: usize,
+    },
     /// A cap, or lost adjacency from rounding.
     Failed {
+        /// What stopped the expansion.
         reason: &'static str,
+        /// Iterations run.
         iterations: usize,
     },
 }
@@ -331,7 +354,10 @@ pub enum HullOutcome<const D: usize> {
 /// nearest: every facet is queued (no upper bound prunes them), a confirmed facet leaves the
 /// queue, and the run ends when the queue is empty. The origin need not be inside. Caps: support
 /// queries at most `max_iterations + max_facets`, facets at most `max_facets`.
-pub fn hull<const D: usize, S: SupportFunction<D>>(body: &S, settings: &EpaSettings) -> HullOutcome<D> {
+pub fn hull<const D: usize, S: SupportFunction<D>>(
+    body: &S,
+    settings: &EpaSettings,
+) -> HullOutcome<D> {
     let scale = body.scale();
     if !(scale.is_finite() && scale > 0.0) || D == 0 {
         return HullOutcome::Degenerate { iterations: 0 };

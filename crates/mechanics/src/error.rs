@@ -10,20 +10,27 @@ pub enum MechanicsError {
     /// A field of one contact is unusable (zero normal, non-finite coordinate, ...).
     #[error("contact {index}: {field}: {message}")]
     Contact {
+        /// The contact, numbered from 0.
         index: usize,
+        /// The offending field.
         field: &'static str,
+        /// What is wrong with it.
         message: String,
     },
     /// A grasp-wide parameter is out of range.
     #[error("{field}: {message}")]
     Parameter {
+        /// The parameter.
         field: &'static str,
+        /// What is wrong with it.
         message: String,
     },
     /// A numerical method hit its iteration cap or lost its footing.
     #[error("{method}: {message}")]
     Numerical {
+        /// The method that failed.
         method: &'static str,
+        /// How it failed.
         message: String,
     },
 }

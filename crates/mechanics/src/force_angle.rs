@@ -33,7 +33,9 @@ const ANGLE_TOL: f64 = 1e-12;
 #[derive(Clone, Copy, Debug, PartialEq, Eq, Serialize)]
 #[serde(rename_all = "lowercase")]
 pub enum FingerState {
+    /// The force lies inside the friction cone.
     Stick,
+    /// The force lies outside the friction cone: the finger slides.
     Slip,
 }
 
@@ -58,7 +60,9 @@ pub struct ForceAngleSample {
     pub alpha1: f64,
     /// Force angle at finger 2 (rad).
     pub alpha2: f64,
+    /// Whether finger 1 sticks.
     pub finger1: FingerState,
+    /// Whether finger 2 sticks.
     pub finger2: FingerState,
     /// The sense in which the part turns from here (none when both stick).
     pub rotation: Rotation,
@@ -69,6 +73,7 @@ pub struct ForceAngleSample {
 pub struct ForceAngleCurve {
     /// Vertex angle between the gripped faces (rad).
     pub psi: f64,
+    /// Coulomb friction coefficient.
     pub mu: f64,
     /// `atan mu` (rad).
     pub friction_angle: f64,
@@ -76,6 +81,7 @@ pub struct ForceAngleCurve {
     pub offset: f64,
     /// The rotations for which both fingers stick, `[low, high]`; `None` when `|psi| > 2 phi`.
     pub stable_window: Option<[f64; 2]>,
+    /// The force angles at each sampled rotation.
     pub samples: Vec<ForceAngleSample>,
 }
 

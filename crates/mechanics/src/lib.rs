@@ -34,6 +34,8 @@
 //! Every fallible entry point returns [`MechanicsError`] naming the contact and field; no input
 //! panics, and every iterative method has a cap.
 
+#![warn(missing_docs)]
+
 pub mod closure;
 pub mod cone;
 pub mod contact;
@@ -42,10 +44,10 @@ pub mod epa;
 pub mod error;
 pub mod force_angle;
 pub mod graspability;
-pub mod quality_json;
 mod linalg;
 pub mod minnorm;
 pub mod quality;
+pub mod quality_json;
 pub mod regrasp;
 pub mod robust;
 pub mod slip;

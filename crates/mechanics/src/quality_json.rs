@@ -52,6 +52,7 @@ use super::wrench::{
 pub struct InputError {
     /// Where: `contacts[2].normal`, `mu`, or `grasp 1: edges` in a list.
     pub path: String,
+    /// What is wrong there.
     pub message: String,
 }
 
@@ -65,12 +66,18 @@ fn err(path: impl Into<String>, message: impl Into<String>) -> InputError {
 /// A parsed grasp: spatial or planar.
 #[derive(Clone, Debug, PartialEq)]
 pub enum GraspRequest {
+    /// A 3-D grasp (6-D wrenches).
     Spatial {
+        /// The contacts.
         contacts: Vec<Contact>,
+        /// The wrench conventions.
         params: QualityParams,
     },
+    /// A planar grasp (3-D wrenches).
     Planar {
+        /// The contacts.
         contacts: Vec<PlanarContact>,
+        /// The wrench conventions.
         params: PlanarQualityParams,
         /// Where a third finger would restore the pair (two contacts only).
         third_finger: Option<ThirdFingerRequest>,
@@ -81,8 +88,11 @@ pub enum GraspRequest {
 /// their friction, and an optional external wrench on the part.
 #[derive(Clone, Debug, PartialEq)]
 pub struct ThirdFingerRequest {
+    /// Where the third finger may go.
     pub candidates: Vec<PlanarContact>,
+    /// Friction at the third finger.
     pub mu: f64,
+    /// An external wrench on the part, if any.
     pub external: Option<PlanarWrench>,
 }
 
@@ -497,33 +507,46 @@ fn stable_dir(v: &[f64]) -> Vec<f64> {
 pub struct Conventions {
     /// `spatial` (6-D wrenches) or `planar` (3-D wrenches `(fx, fy, tz)`).
     pub space: &'static str,
+    /// `hard`, `soft` or `frictionless`.
     pub contact: &'static str,
+    /// Coulomb friction coefficient.
     pub mu: f64,
     /// `atan mu` in degrees.
     pub friction_angle_deg: f64,
     /// Edges per friction cone (2 in the plane, exact there).
     pub edges: usize,
+    /// How the cone edges are formed.
     pub edge_formula: &'static str,
+    /// How the first tangent was chosen.
     pub tangent: &'static str,
+    /// `lambda` in `w = [f; lambda (p - c) x f]`.
     pub torque_scale: f64,
+    /// The reference point of the torques.
     pub center: Vec<f64>,
+    /// The formula of a primitive wrench.
     pub wrench: &'static str,
     /// Soft contacts: the torsion model and its coefficient `gamma` (a length).
     pub torsion: Option<&'static str>,
+    /// The torsion coefficient `gamma` (a length), for soft contacts.
     pub torsion_gamma: Option<f64>,
+    /// What `epsilon_l1` measures.
     pub epsilon_l1: &'static str,
+    /// What `epsilon_linf` measures.
     pub epsilon_linf: &'static str,
 }
 
 /// One contact as the solvers used it.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ContactInfo {
+    /// Index of the contact in the input.
     pub index: usize,
+    /// The contact point.
     pub point: Vec<f64>,
     /// Unit inward normal.
     pub normal: Vec<f64>,
     /// First and second cone tangents (spatial only).
     pub t1: Option<Vec<f64>>,
+    /// Second cone tangent (spatial only).
     pub t2: Option<Vec<f64>>,
     /// `given` or `default`.
     pub tangent_source: Option<&'static str>,
@@ -534,24 +557,35 @@ pub struct ContactInfo {
 /// The quality of one grasp, as printed.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct QualityResponse {
+    /// Whether the grasp is in force closure.
     pub force_closure: bool,
+    /// Rank of the primitive wrenches.
     pub rank: usize,
+    /// Ferrari-Canny epsilon with the L1 (sum of normal forces) bound.
     pub epsilon_l1: f64,
+    /// Ferrari-Canny epsilon with the L-infinity (each normal force) bound.
     pub epsilon_linf: f64,
     /// Volume of the L1 wrench hull conv(primitive wrenches) (GraspIt!'s second metric), in
     /// scaled wrench units to the power of the dimension; 0 when the hull is flat.
     pub volume_l1: f64,
     /// `converged`, `flat` (rank below the dimension) or `failed` (a lower bound).
     pub volume_status: &'static str,
+    /// Distance from the origin to the L1 hull (0 in force closure).
     pub distance_to_hull: f64,
+    /// The unit wrench the grasp resists least (force closure only).
     pub weakest_wrench: Option<Vec<f64>>,
+    /// A wrench the grasp cannot resist (no force closure only).
     pub unresisted_wrench: Option<Vec<f64>>,
     /// Two contacts: Nguyen's antipodal test (force closure in the plane; in 3-D it also needs
     /// soft fingers).
     pub nguyen: Option<NguyenTest>,
+    /// The conventions the numbers depend on.
     pub conventions: Conventions,
+    /// The contacts as the solvers used them.
     pub contacts: Vec<ContactInfo>,
+    /// Primitive wrenches in all.
     pub wrench_count: usize,
+    /// How the solvers ended.
     pub solver: SolverInfo,
     /// Asked for with `--robust`: the probability of force closure under pose and friction
     /// noise (Monte Carlo, fixed seed).
@@ -568,18 +602,24 @@ pub struct QualityResponse {
 pub struct ThirdFingerResponse {
     /// The pure squeeze (no third finger) is inside both cones already.
     pub squeeze_holds: bool,
+    /// Friction at the third finger.
     pub mu: f64,
+    /// The external wrench on the part, if any.
     pub external: Option<ExternalWrench>,
     /// Indices of the candidates at which a third finger works: the range of locations.
     pub feasible_locations: Vec<usize>,
+    /// Each candidate location, in input order.
     pub candidates: Vec<ThirdFinger>,
+    /// The conventions of the numbers.
     pub conventions: &'static str,
 }
 
 /// An external planar wrench as printed.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ExternalWrench {
+    /// Force on the part.
     pub force: [f64; 2],
+    /// Torque about the origin.
     pub torque: f64,
 }
 

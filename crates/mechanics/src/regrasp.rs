@@ -32,7 +32,9 @@ use super::error::MechanicsError;
 /// An external planar wrench on the part: force and torque about the origin.
 #[derive(Clone, Copy, Debug, PartialEq, Default)]
 pub struct PlanarWrench {
+    /// Force on the part.
     pub force: Vector2<f64>,
+    /// Torque about the origin.
     pub torque: f64,
 }
 
@@ -41,6 +43,7 @@ pub struct PlanarWrench {
 pub struct ThirdFinger {
     /// Index of the candidate in the input.
     pub index: usize,
+    /// The candidate location.
     pub point: [f64; 2],
     /// Unit inward normal.
     pub normal: [f64; 2],
@@ -69,6 +72,7 @@ pub struct RegraspAnalysis {
     pub pair: NguyenTest,
     /// The pure squeeze (`f3 = 0`) is inside both cones.
     pub squeeze_holds: bool,
+    /// Each candidate location, in input order.
     pub candidates: Vec<ThirdFinger>,
     /// Indices of the candidates that work: the range of third-finger locations.
     pub feasible_locations: Vec<usize>,

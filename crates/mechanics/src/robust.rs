@@ -56,6 +56,7 @@ pub struct RobustParams {
     pub friction_spread: f64,
     /// Also the mean eps_L1 over the trials (about twice the cost of the closure test alone).
     pub with_epsilon: bool,
+    /// Seed of the noise (the same seed gives the same estimate).
     pub seed: u64,
 }
 
@@ -78,6 +79,7 @@ impl Default for RobustParams {
 pub struct RobustReport {
     /// Trials, and those in force closure.
     pub samples: usize,
+    /// Trials in force closure.
     pub force_closure: usize,
     /// `force_closure / samples`.
     pub probability: f64,
@@ -87,10 +89,13 @@ pub struct RobustReport {
     pub epsilon_mean: Option<f64>,
     /// The noise, echoed.
     pub position_sigma: f64,
+    /// Normal tilt noise, echoed (rad).
     pub orientation_sigma: f64,
+    /// Friction noise, echoed.
     pub friction_spread: f64,
     /// `uniform`: how the friction was drawn.
     pub friction_noise: &'static str,
+    /// Seed of the noise, echoed.
     pub seed: u64,
 }
 
@@ -103,6 +108,7 @@ pub struct Rng {
 }
 
 impl Rng {
+    /// A generator seeded through SplitMix64 (the seeding its authors recommend).
     pub fn new(seed: u64) -> Rng {
         let mut x = seed;
         let mut next = || {
@@ -118,6 +124,7 @@ impl Rng {
         }
     }
 
+    /// The next 64 random bits (xoshiro256**).
     pub fn next_u64(&mut self) -> u64 {
         let s = &mut self.s;
         let out = s[1].wrapping_mul(5).rotate_left(7).wrapping_mul(9);

@@ -89,9 +89,11 @@ impl Load {
 /// Squeeze needed against translational slip.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct TranslationalGrip {
+    /// The load to hold.
     pub load: Load,
     /// Friction faces sharing the load.
     pub faces: u32,
+    /// Coulomb friction coefficient.
     pub mu: f64,
     /// `m (g + a) S` (N).
     pub design_force: f64,
@@ -133,13 +135,17 @@ pub fn translational_grip(
 /// Squeeze needed against rotational slip.
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct RotationalGrip {
+    /// The load to hold.
     pub load: Load,
+    /// Friction faces sharing the load.
     pub faces: u32,
+    /// Coulomb friction coefficient.
     pub mu: f64,
     /// Distance from the load's line of action to the grip axis (m).
     pub eccentricity: f64,
     /// Pad radius (m).
     pub pad_radius: f64,
+    /// How the pressure is distributed over the pad.
     pub pressure: PadPressure,
     /// `m (g + a) d S` (N m).
     pub torque: f64,

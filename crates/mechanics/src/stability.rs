@@ -60,7 +60,9 @@ pub struct ConeCheck {
 /// Condition 3.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ClosureCheck {
+    /// Whether the contacts are in force closure.
     pub force_closure: bool,
+    /// Ferrari-Canny epsilon (L1) of the grasp.
     pub epsilon_l1: f64,
     /// The least squeeze per contact that holds the load (N): the largest normal force of the
     /// optimal distribution.
@@ -78,8 +80,11 @@ pub struct ClosureCheck {
 /// Fearing's three conditions and the two distributions.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct FearingChecks {
+    /// Condition 1 (none when the distribution failed).
     pub equilibrium: Option<Equilibrium>,
+    /// Condition 2 (none when the distribution failed).
     pub friction_cones: Option<ConeCheck>,
+    /// Condition 3.
     pub force_closure: ClosureCheck,
     /// The commanded forces (Kumar & Waldron at the commanded squeeze).
     pub commanded: super::distribution::Distribution,
@@ -94,7 +99,9 @@ pub struct GripForces {
     pub commanded: f64,
     /// The hand's largest squeeze per contact (N).
     pub limit: f64,
+    /// Whether the contacts are in force closure.
     pub force_closure: bool,
+    /// Ferrari-Canny epsilon (L1) of the grasp.
     pub epsilon_l1: f64,
 }
 

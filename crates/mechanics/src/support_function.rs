@@ -28,6 +28,7 @@ pub struct ConvexHullSupport<'a, const D: usize> {
 }
 
 impl<'a, const D: usize> ConvexHullSupport<'a, D> {
+    /// The support function of the convex hull of `points`.
     pub fn new(points: &'a [SVector<f64, D>]) -> Self {
         let scale = points.iter().fold(0.0f64, |m, p| m.max(p.norm()));
         ConvexHullSupport { points, scale }
@@ -61,6 +62,7 @@ pub struct MinkowskiSupport<'a, const D: usize> {
 }
 
 impl<'a, const D: usize> MinkowskiSupport<'a, D> {
+    /// The support function of the L-infinity set of `set`'s contacts.
     pub fn new(set: &'a WrenchSet<D>) -> Self {
         let scale = set
             .groups()

@@ -29,10 +29,13 @@ pub struct VolumeReport {
     pub volume: f64,
     /// `converged`, `flat` (rank below the dimension: volume 0) or `failed` (see `message`).
     pub status: &'static str,
+    /// Dimension of the wrench space.
     pub dimension: usize,
     /// Hull vertices and boundary simplices found.
     pub vertices: usize,
+    /// Boundary simplices of the hull.
     pub facets: usize,
+    /// Why the volume is only a bound, when it is.
     pub message: Option<String>,
 }
 

@@ -53,8 +53,11 @@ impl Default for QualityParams {
 /// Conventions of a planar grasp's wrenches (cones are exact: two edges `n +- mu t`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct PlanarQualityParams {
+    /// Coulomb friction coefficient (>= 0).
     pub mu: f64,
+    /// `lambda` in `w = [f; lambda (p - c) x f]`, in 1/length (> 0).
     pub torque_scale: f64,
+    /// The reference point `c` of the torques.
     pub center: Point2<f64>,
     /// `Hard` or `Frictionless` (soft contacts are spatial only).
     pub model: ContactModel,
