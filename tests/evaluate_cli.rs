@@ -4,24 +4,26 @@
 //! The tiny knowledge base: three grasps (Medium Wrap #3 under power; Thumb-2 Finger #8 and
 //! Tripod #14 under precision) and three rules: a part over 10 cm suggests the medium wrap
 //! (cf 0.6), a task with dexterity >= 50 % suggests precision (0.5), a part under 5 cm the
-//! tripod (0.4). Beliefs read as probabilities: positive belief over the sum.
+//! tripod (0.4). Probabilities are the engine's: p = exp(4 b) / sum over the three grasps of
+//! exp(4 b) (the default sharpness k = 4; the tiny rules set none).
 //!
 //! - stick (20 cm, hold; 6 medium wrap, 2 thumb-2 finger): wrap 0.6, the rest 0. First choice
-//!   Medium Wrap, observed, share 6/8; majority Medium Wrap, rank 1; p(wrap) = 1,
-//!   p(thumb-2) = 0 -> 1e-3: log-loss 2 ln 1000 / 8 = 1.7269.
+//!   Medium Wrap, observed, share 6/8; majority Medium Wrap, rank 1; with Z = e^2.4 + 2,
+//!   p(wrap) = e^2.4 / Z, p(thumb-2) = 1 / Z.
 //! - pen (14 cm, use -> dexterity 80 %; 4 tripod, 3 writing tripod, 1 platform): wrap 0.6,
 //!   thumb-2 0.5, tripod 0.5. First Medium Wrap, not observed; majority Tripod, rank 3;
-//!   p(tripod) = 0.5 / 1.6; writing tripod is no Cutkosky grasp (1e-3); platform is unmatched
-//!   and left out: log-loss (4 ln 3.2 + 3 ln 1000) / 7 = 3.6251.
+//!   p(tripod) = e^2 / (e^2.4 + 2 e^2); writing tripod is no Cutkosky grasp (p 0, floored at
+//!   1e-3); platform is unmatched and left out of the log-loss.
 //! - bead (2 cm, hold; 3 thumb-2, 2 tripod): tripod 0.4. First Tripod, observed, share 2/5;
 //!   majority Prismatic 2 Finger, rank 3 (ties in declaration order: wrap, then thumb-2);
-//!   log-loss 3 ln 1000 / 5 = 4.1447.
+//!   with Z = e^1.6 + 2, p(thumb-2) = 1 / Z, p(tripod) = e^1.6 / Z.
 //! - box (8 cm, 2 observations): below the threshold of 5, so out of the totals; no rule
 //!   fires, so no choice.
 //!
 //! Totals over the three counted rows: first observed 2/3; coverage (6 + 0 + 2) / 21;
 //! mean share (0.75 + 0 + 0.4) / 3; first = majority 1/3; majority in the top 3 3/3;
-//! MRR (1 + 1/3 + 1/3) / 3; log-loss (2 ln 1000 + 4 ln 3.2 + 3 ln 1000 + 3 ln 1000) / 20.
+//! MRR (1 + 1/3 + 1/3) / 3; log-loss the three rows' -ln p summed over their 20 matched
+//! observations, over 20.
 
 use std::path::Path;
 use std::process::{Command, Output};
@@ -70,6 +72,24 @@ fn close(actual: f64, expected: f64, what: &str) {
 
 const LN1000: f64 = 6.907_755_278_982_137;
 
+/// -ln p summed over the stick's observations (k = 4).
+fn stick_loss() -> f64 {
+    let z = 2.4f64.exp() + 2.0;
+    -(6.0 * (2.4 - z.ln()) + 2.0 * -z.ln())
+}
+
+/// -ln p summed over the pen's matched observations.
+fn pen_loss() -> f64 {
+    let z = 2.4f64.exp() + 2.0 * 2.0f64.exp();
+    -(4.0 * (2.0 - z.ln())) + 3.0 * LN1000
+}
+
+/// -ln p summed over the bead's observations.
+fn bead_loss() -> f64 {
+    let z = 1.6f64.exp() + 2.0;
+    -(3.0 * -z.ln() + 2.0 * (1.6 - z.ln()))
+}
+
 #[test]
 fn totals_are_the_hand_worked_figures() {
     let e = json_of(&run(&[
@@ -93,8 +113,9 @@ fn totals_are_the_hand_worked_figures() {
         (1.0 + 2.0 / 3.0) / 3.0,
         "MRR",
     );
-    let loss = (8.0 * LN1000 + 4.0 * 3.2f64.ln()) / 20.0;
+    let loss = (stick_loss() + pen_loss() + bead_loss()) / 20.0;
     close(num(t, "log_loss"), loss, "log-loss");
+    close(num(&e, "belief_sharpness"), 4.0, "k");
 }
 
 #[test]
@@ -110,7 +131,7 @@ fn each_row_has_its_hand_worked_figures() {
     assert_eq!(stick["observed"], true);
     close(num(stick, "share"), 0.75, "stick share");
     close(num(stick, "reciprocal_rank"), 1.0, "stick rr");
-    close(num(stick, "log_loss"), 2.0 * LN1000 / 8.0, "stick log-loss");
+    close(num(stick, "log_loss"), stick_loss() / 8.0, "stick log-loss");
 
     assert_eq!(pen["first"], "Medium Wrap");
     assert_eq!(pen["majority"], "Tripod");
@@ -118,11 +139,7 @@ fn each_row_has_its_hand_worked_figures() {
     assert_eq!(pen["top3_agreement"], true);
     assert_eq!(pen["unmatched"], 1);
     close(num(pen, "reciprocal_rank"), 1.0 / 3.0, "pen rr");
-    close(
-        num(pen, "log_loss"),
-        (4.0 * 3.2f64.ln() + 3.0 * LN1000) / 7.0,
-        "pen log-loss",
-    );
+    close(num(pen, "log_loss"), pen_loss() / 7.0, "pen log-loss");
 
     assert_eq!(bead["first"], "Tripod");
     assert_eq!(bead["majority"], "Prismatic 2 Finger");
@@ -131,7 +148,7 @@ fn each_row_has_its_hand_worked_figures() {
         serde_json::json!(["Tripod", "Medium Wrap", "Prismatic 2 Finger"])
     );
     close(num(bead, "share"), 0.4, "bead share");
-    close(num(bead, "log_loss"), 3.0 * LN1000 / 5.0, "bead log-loss");
+    close(num(bead, "log_loss"), bead_loss() / 5.0, "bead log-loss");
 
     assert_eq!(boxy["counted"], false);
     assert_eq!(boxy["first"], Value::Null);
@@ -296,7 +313,7 @@ fn bad_tables_and_mappings_are_input_errors() {
 }
 
 #[test]
-fn calibrate_finds_the_hand_worked_fit_and_cross_validation_shows_it_does_not_carry_over() {
+fn calibrate_raises_the_likelihood_from_the_hand_worked_start_and_reports_held_out_figures() {
     let c = json_of(&run(&[
         "calibrate",
         TINY[0],
@@ -304,37 +321,63 @@ fn calibrate_finds_the_hand_worked_fit_and_cross_validation_shows_it_does_not_ca
         TINY[2],
         "--folds",
         "2",
+        "--min-objects",
+        "1",
         "--format",
         "json",
     ]));
     assert_eq!(c["format"], "prehensile.calibration/1");
     assert_eq!(c["parameters"], 3);
-    // Only the pen's likelihood depends on the factors (the stick and the bead have one
-    // positive belief each, so p = 1 whatever it is): p(tripod) = y / (x + 2 y) is largest at
-    // the grid's ends, x = 0.05 (the wrap), y = 0.95 (precision); the tripod's factor stays.
-    let changes = c["changes"].as_array().expect("changes");
-    assert_eq!(changes.len(), 2);
-    assert_eq!(changes[0]["rule"], "long_is_wrapped");
-    assert_eq!(changes[0]["to"], 0.05);
-    assert_eq!(changes[1]["rule"], "fine_is_precise");
-    assert_eq!(changes[1]["to"], 0.95);
-    let current = -(8.0 * LN1000 + 4.0 * 3.2f64.ln());
-    let fit = -(8.0 * LN1000 + 4.0 * (1.95f64 / 0.95).ln());
+    assert_eq!(c["too_few_objects"], 0);
+    let current = -(stick_loss() + pen_loss() + bead_loss());
     close(num(&c["current"], "log_likelihood"), current, "current");
-    close(num(&c["fit"], "log_likelihood"), fit, "fit");
-    // Objects in name order (bead, box, pen, stick) alternate between two folds: the pen is
-    // held out with the bead, and the stick alone cannot move the factors, so the pen is
-    // predicted with the rules' own numbers: held out, the gain is nothing.
-    close(
-        num(&c["cross_validation"], "log_likelihood"),
-        current,
-        "cross-validated",
+    close(num(&c, "sharpness"), 4.0, "the rules' k");
+    // The search only accepts a gain, and k moves on its grid.
+    let fit = num(&c["fit"], "log_likelihood");
+    assert!(fit > current + 1.0, "fit {fit} against {current}");
+    let k = num(&c, "fitted_sharpness");
+    assert!(
+        [
+            0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0, 15.0
+        ]
+        .contains(&k),
+        "k {k}"
     );
-    // With the fit the pen's majority (tripod) moves to rank 2.
+    assert_eq!(c["fold_sharpness"].as_array().map(Vec::len), Some(2));
+    // Every fitted factor keeps its sign and lies on the 0.05 grid.
+    for ch in c["changes"].as_array().expect("changes") {
+        let to = num(ch, "to");
+        assert!(to > 0.0 && to < 1.0, "{ch}");
+        close((to * 20.0).round() / 20.0, to, "on the grid");
+    }
+    // Held out, the fit cannot beat the fit itself on the rows it was fitted to.
+    assert!(num(&c["cross_validation"], "log_likelihood") <= fit + 1e-9);
+}
+
+#[test]
+fn calibrate_fits_no_factor_of_a_rule_seen_on_too_few_objects() {
+    // Each tiny rule fires on the rows of one or two objects: none reaches 3.
+    let c = json_of(&run(&[
+        "calibrate",
+        TINY[0],
+        TINY[1],
+        TINY[2],
+        "--folds",
+        "2",
+        "--min-objects",
+        "3",
+        "--keep-sharpness",
+        "--format",
+        "json",
+    ]));
+    assert_eq!(c["parameters"], 0);
+    assert_eq!(c["too_few_objects"], 3);
+    assert_eq!(c["changes"], serde_json::json!([]));
+    close(num(&c, "fitted_sharpness"), 4.0, "k kept");
     close(
-        num(&c["fit"]["totals"], "mean_reciprocal_rank"),
-        (1.0 + 0.5 + 1.0 / 3.0) / 3.0,
-        "fit MRR",
+        num(&c["fit"], "log_likelihood"),
+        num(&c["current"], "log_likelihood"),
+        "nothing fitted",
     );
 }
 
@@ -362,7 +405,7 @@ fn calibrate_write_changes_only_the_numbers_and_keeps_every_comment() {
     let kb_s = kb.to_string_lossy().to_string();
     let rules = kb.join("rules/tiny.rules");
     let before = std::fs::read_to_string(&rules).expect("read");
-    let o = run(&[
+    let args = [
         "calibrate",
         TINY[0],
         "--map",
@@ -371,24 +414,48 @@ fn calibrate_write_changes_only_the_numbers_and_keeps_every_comment() {
         &kb_s,
         "--folds",
         "2",
-        "--write",
-    ]);
+        "--min-objects",
+        "1",
+        "--keep-sharpness",
+    ];
+    let mut json_args = args.to_vec();
+    json_args.extend(["--format", "json"]);
+    let c = json_of(&run(&json_args));
+    let changes = c["changes"].as_array().expect("changes").clone();
+    assert!(!changes.is_empty(), "{c}");
+    let mut write_args = args.to_vec();
+    write_args.push("--write");
+    let o = run(&write_args);
     assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     assert!(
-        stderr(&o).contains("wrote 2 factors into 1 file under"),
+        stderr(&o).contains(&format!(
+            "wrote {} factor{} into 1 file under",
+            changes.len(),
+            if changes.len() == 1 { "" } else { "s" }
+        )),
         "{}",
         stderr(&o)
     );
     let after = std::fs::read_to_string(&rules).expect("read");
-    let expected = before
-        .replace(
+    // Each rule's one suggest, as written, with its fitted number instead.
+    let lines = [
+        (
+            "long_is_wrapped",
             "suggest cutkosky.medium_wrap cf 0.6 // the wrap's evidence",
-            "suggest cutkosky.medium_wrap cf 0.05 // the wrap's evidence",
-        )
-        .replace(
-            "suggest cutkosky.precision cf 0.5",
-            "suggest cutkosky.precision cf 0.95",
-        );
+        ),
+        ("fine_is_precise", "suggest cutkosky.precision cf 0.5"),
+        ("small_is_a_tripod", "suggest cutkosky.tripod cf 0.4"),
+    ];
+    let mut expected = before.clone();
+    for ch in &changes {
+        let (_, line) = lines
+            .iter()
+            .find(|(r, _)| ch["rule"] == *r)
+            .expect("a tiny rule");
+        let from = format!("cf {}", ch["from"]);
+        let to = format!("cf {}", ch["to"]);
+        expected = expected.replace(line, &line.replace(&from, &to));
+    }
     assert_ne!(before, expected);
     assert_eq!(after, expected);
     // The other files are untouched, and the rewritten rules give the fitted figures.
@@ -403,8 +470,13 @@ fn calibrate_write_changes_only_the_numbers_and_keeps_every_comment() {
         "json",
     ]));
     close(
+        num(&e["totals"], "log_loss"),
+        num(&c["fit"]["totals"], "log_loss"),
+        "log-loss after --write",
+    );
+    close(
         num(&e["totals"], "mean_reciprocal_rank"),
-        (1.0 + 0.5 + 1.0 / 3.0) / 3.0,
+        num(&c["fit"]["totals"], "mean_reciprocal_rank"),
         "MRR after --write",
     );
 }

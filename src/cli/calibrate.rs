@@ -1,4 +1,5 @@
-//! `prehensile calibrate TABLE [--map FILE] [--folds K] [--format text|json] [--write --kb DIR]`:
+//! `prehensile calibrate TABLE [--map FILE] [--folds K] [--min-objects N] [--keep-sharpness]
+//! [--format text|json] [--write --kb DIR]`:
 //! fits the rules' certainty factors to a table of observed grasps (the rules' structure fixed),
 //! prints the suggested factors, the gain, and k-fold cross-validation by object beside the fit.
 //! With `--write`, rewrites the numbers in the rule files of `--kb DIR` through the formatter.
@@ -12,7 +13,9 @@ use super::Outcome;
 use super::evaluate::{TableArgs, load};
 use crate::builtins::registry;
 use crate::dsl::workspace::write_atomic;
-use crate::evaluation::calibrate::{Calibration, Figures, calibrate, rewrite};
+use crate::evaluation::calibrate::{
+    Calibration, CalibrationSettings, DEFAULT_MIN_OBJECTS, Figures, calibrate, rewrite,
+};
 use crate::evaluation::{evaluate, run_rows};
 use crate::kb::KnowledgeBase;
 
@@ -30,6 +33,14 @@ pub struct CalibrateArgs {
     /// Folds of the cross-validation by object
     #[arg(long, value_name = "K", default_value_t = 5)]
     pub folds: usize,
+    /// Fit a rule's factor only when the rule gave evidence on rows of at least N objects
+    /// (fewer: left as written, so no factor is fitted to one object)
+    #[arg(long, value_name = "N", default_value_t = DEFAULT_MIN_OBJECTS)]
+    pub min_objects: usize,
+    /// Keep the softmax sharpness k the rules give (planner.belief_sharpness, else the
+    /// engine's default) instead of fitting it
+    #[arg(long)]
+    pub keep_sharpness: bool,
     /// Output format
     #[arg(long, value_enum, default_value_t = CalibrateFormat::Text)]
     pub format: CalibrateFormat,
@@ -44,8 +55,15 @@ fn pct(v: f64) -> String {
 
 fn text(c: &Calibration) -> String {
     let mut s = format!(
-        "calibration on {}: taxonomy {}, rows with at least {} observations; {} factors fitted by coordinate search ({} passes), {}-fold cross-validation by object\n",
-        c.table, c.taxonomy, c.min_observations, c.parameters, c.passes, c.folds
+        "calibration on {}: taxonomy {}, rows with at least {} observations; {} factors (of rules with evidence on at least {} objects; {} others left as written) and the softmax sharpness k fitted by coordinate search ({} passes), {}-fold cross-validation by object\n",
+        c.table,
+        c.taxonomy,
+        c.min_observations,
+        c.parameters,
+        c.min_objects,
+        c.too_few_objects,
+        c.passes,
+        c.folds
     );
     s.push_str(&format!(
         "{:<30} {:>10} {:>10} {:>16}\n",
@@ -80,6 +98,16 @@ fn text(c: &Calibration) -> String {
         c.fit.log_likelihood - c.current.log_likelihood,
         c.cross_validation.log_likelihood - c.current.log_likelihood
     ));
+    s.push_str(&format!(
+        "softmax sharpness k: {} -> {} (the folds fitted {})\n",
+        c.sharpness,
+        c.fitted_sharpness,
+        c.fold_sharpness
+            .iter()
+            .map(ToString::to_string)
+            .collect::<Vec<_>>()
+            .join(", ")
+    ));
     if c.changes.is_empty() {
         s.push_str("suggested factors: none changes\n");
     } else {
@@ -103,7 +131,8 @@ fn write_back(
     l: &super::evaluate::Loaded,
     structure: &crate::evaluation::Structure,
 ) -> Result<usize, String> {
-    let files = rewrite(kb, &structure.params, &c.values).map_err(|e| e.to_string())?;
+    let sharpness = (c.fitted_sharpness != c.sharpness).then_some(c.fitted_sharpness);
+    let files = rewrite(kb, &structure.params, &c.values, sharpness).map_err(|e| e.to_string())?;
     let mut sources = kb.sources();
     for (path, text) in &files {
         if let Some(s) = sources.iter_mut().find(|s| s.0 == *path) {
@@ -143,13 +172,13 @@ pub fn run(args: CalibrateArgs) -> Outcome {
             "prehensile calibrate: warning: recomputing the ranking from the evidence differs from the engine on {mismatched} rows; the fit may be off there"
         );
     }
-    let c = match calibrate(
-        &runs,
-        &l.rows,
-        &l.table_name,
-        l.settings.min_observations,
-        args.folds,
-    ) {
+    let settings = CalibrationSettings {
+        min_observations: l.settings.min_observations,
+        folds: args.folds,
+        min_objects: args.min_objects,
+        fit_sharpness: !args.keep_sharpness,
+    };
+    let c = match calibrate(&runs, &l.rows, &l.table_name, settings) {
         Ok(c) => c,
         Err(e) => return super::input_error("calibrate", e),
     };
@@ -161,7 +190,7 @@ pub fn run(args: CalibrateArgs) -> Outcome {
         },
     }
     if args.write
-        && let Some(dir) = args.input.kb.as_deref()
+        && let Some(dir) = args.input.engine.kb.as_deref()
     {
         match write_back(&l.kb, dir, &c, &l, &runs.structure) {
             Ok(n) => eprintln!(

@@ -39,12 +39,8 @@ pub struct ChooseArgs {
     /// `taxonomy` slot, else cutkosky
     #[arg(long, value_name = "NAME")]
     pub taxonomy: Option<String>,
-    /// Load the knowledge base from this folder instead of the shipped one
-    #[arg(long, value_name = "DIR")]
-    pub kb: Option<PathBuf>,
-    /// Most rule firings before inference stops
-    #[arg(long, default_value_t = 1000)]
-    pub firing_limit: u32,
+    #[command(flatten)]
+    pub engine: KbArgs,
     /// Grasps to list in the text ranking (0: all)
     #[arg(long, default_value_t = 5)]
     pub top: usize,
@@ -57,6 +53,18 @@ pub struct ChooseArgs {
     /// Also show the evidence that separates two nodes
     #[arg(long, num_args = 2, value_names = ["A", "B"])]
     pub compare: Vec<String>,
+}
+
+/// Where the knowledge base comes from and how long inference may run: what `choose`,
+/// `evaluate` and `calibrate` all take.
+#[derive(Args, Debug, Clone)]
+pub struct KbArgs {
+    /// Load the knowledge base from this folder instead of the shipped one
+    #[arg(long, value_name = "DIR")]
+    pub kb: Option<PathBuf>,
+    /// Most rule firings per inference before it stops
+    #[arg(long, default_value_t = 1000)]
+    pub firing_limit: u32,
 }
 
 /// Prints diagnostics to stderr, in colour on a terminal.
@@ -135,7 +143,7 @@ struct ChooseJson<'a> {
 }
 
 pub fn run(args: ChooseArgs) -> Outcome {
-    let kb = match load_kb(args.kb.as_deref(), "choose") {
+    let kb = match load_kb(args.engine.kb.as_deref(), "choose") {
         Ok(kb) => kb,
         Err(o) => return o,
     };
@@ -157,7 +165,7 @@ pub fn run(args: ChooseArgs) -> Outcome {
     };
     emit_diagnostics(&loaded.warnings, &loaded.sources);
     let run_opts = RunOptions {
-        firing_limit: args.firing_limit,
+        firing_limit: args.engine.firing_limit,
         taxonomy: args.taxonomy.clone(),
         ..RunOptions::default()
     };

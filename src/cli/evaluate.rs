@@ -59,12 +59,8 @@ pub struct TableArgs {
     /// The taxonomy to rank grasps in (default: feix when the knowledge base has it and the hand forms its grasps, else cutkosky)
     #[arg(long, value_name = "NAME")]
     pub taxonomy: Option<String>,
-    /// Load the knowledge base from this folder instead of the shipped one
-    #[arg(long, value_name = "DIR")]
-    pub kb: Option<PathBuf>,
-    /// Most rule firings per row before inference stops
-    #[arg(long, default_value_t = 1000)]
-    pub firing_limit: u32,
+    #[command(flatten)]
+    pub engine: super::choose::KbArgs,
 }
 
 #[derive(Args, Debug)]
@@ -105,7 +101,7 @@ fn read(path: &Path, what: &str, command: &str) -> Result<String, Outcome> {
 }
 
 pub(crate) fn load(args: &TableArgs, command: &str) -> Result<Loaded, Outcome> {
-    let kb = super::choose::load_kb(args.kb.as_deref(), command)?;
+    let kb = super::choose::load_kb(args.engine.kb.as_deref(), command)?;
     let table_name = args.table.display().to_string();
     let text = read(&args.table, "table", command)?;
     let rows = read_table(&table_name, &text).map_err(|e| super::input_error(command, e))?;
@@ -133,7 +129,7 @@ pub(crate) fn load(args: &TableArgs, command: &str) -> Result<Loaded, Outcome> {
         taxonomy,
         min_observations: args.min_observations,
         run: RunOptions {
-            firing_limit: args.firing_limit,
+            firing_limit: args.engine.firing_limit,
             ..RunOptions::default()
         },
     };

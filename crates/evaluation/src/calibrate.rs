@@ -4,7 +4,14 @@
 //!   counted row. Each keeps its sign (a rule for a grasp stays for it) and moves on a grid of
 //!   0.05 to 0.95 in steps of 0.05 (and its current value), so the rule files get round numbers.
 //! - Objective: the log-likelihood of the counted rows' observations (Feix grasps; `platform`
-//!   cannot be scored), the beliefs read as probabilities as in `metrics.rs`.
+//!   cannot be scored) under the engine's probability (the softmax of the beliefs, as in
+//!   `predict.rs` and `metrics.rs`: one definition for all three).
+//! - The softmax sharpness k is fitted too, on the grid [`SHARPNESS_GRID`]: it moves no ranking,
+//!   only how sure the probabilities are. `--write` writes it where a rule sets
+//!   `planner.belief_sharpness` to a number.
+//! - Few free parameters: a factor is fitted only when its rule gave evidence on the fitted rows
+//!   of at least `min_objects` different objects; a rule that fires on one or two objects would
+//!   be fitted to them alone (a lookup), and the held-out figures show that it does not carry.
 //! - Coordinate search: each parameter in turn takes the grid value that raises the objective
 //!   most (ties keep the current value), until a pass changes nothing or after
 //!   [`MAX_PASSES`]. Deterministic: parameters in program order, grid values in order.
@@ -18,7 +25,7 @@ use std::collections::{BTreeMap, BTreeSet};
 
 use serde::Serialize;
 
-use dsl::ast::{Action, Item};
+use dsl::ast::{Action, ExprKind, Item};
 use dsl::format::{format_source, number};
 use dsl::parse;
 use dsl::source::FileId;
@@ -31,6 +38,14 @@ use super::{EvaluationError, Runs};
 
 /// Most passes of the coordinate search.
 pub const MAX_PASSES: usize = 20;
+
+/// The values the softmax sharpness k may take (the engine's default, 4, among them).
+pub const SHARPNESS_GRID: [f64; 14] = [
+    0.5, 1.0, 1.5, 2.0, 2.5, 3.0, 4.0, 5.0, 6.0, 7.0, 8.0, 10.0, 12.0, 15.0,
+];
+
+/// A factor is fitted only where its rule gave evidence on at least this many objects' rows.
+pub const DEFAULT_MIN_OBJECTS: usize = 12;
 
 /// Improvements smaller than this (in log-likelihood) do not count, so rounding noise cannot
 /// keep the search going.
@@ -53,16 +68,22 @@ fn grid(current: f64) -> Vec<f64> {
 /// One factor the fit changed.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Change {
+    /// The rule whose factor changed.
     pub rule: String,
+    /// The node it suggests (`cutkosky.medium_wrap`).
     pub node: String,
+    /// Where the rule is (`rules/human.rules:40:1`).
     pub location: String,
+    /// The factor as written.
     pub from: f64,
+    /// The fitted factor.
     pub to: f64,
 }
 
 /// Figures of one set of predictions, for the side-by-side table.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Figures {
+    /// The figures on the counted rows.
     pub totals: Totals,
     /// Log-likelihood of the counted rows' matched observations.
     pub log_likelihood: f64,
@@ -71,13 +92,30 @@ pub struct Figures {
 /// What `calibrate` reports.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct Calibration {
+    /// The format tag, [`CALIBRATION_FORMAT`].
     pub format: &'static str,
+    /// The table, as named on the command line.
     pub table: String,
+    /// The taxonomy the grasps were ranked in.
     pub taxonomy: String,
+    /// Rows with fewer observations were neither fitted nor counted.
     pub min_observations: u32,
-    /// Parameters the fit could move (constants that gave evidence on a counted row).
+    /// A factor was fitted only when its rule gave evidence on this many objects or more.
+    pub min_objects: usize,
+    /// Parameters the fit could move (constants that gave evidence on counted rows of at least
+    /// `min_objects` objects).
     pub parameters: usize,
+    /// Constants that gave evidence on counted rows of fewer objects: left as written.
+    pub too_few_objects: usize,
+    /// The softmax sharpness k of the rules as they are (that of the first row's inference).
+    pub sharpness: f64,
+    /// The fitted k.
+    pub fitted_sharpness: f64,
+    /// The k each fold fitted, in fold order.
+    pub fold_sharpness: Vec<f64>,
+    /// The passes the coordinate search took on the whole table.
     pub passes: usize,
+    /// Folds of the cross-validation by object.
     pub folds: usize,
     /// The rules as they are.
     pub current: Figures,
@@ -85,6 +123,7 @@ pub struct Calibration {
     pub fit: Figures,
     /// Each fold predicted with factors fitted on the other folds.
     pub cross_validation: Figures,
+    /// The factors the fit changed, in program order.
     pub changes: Vec<Change>,
     /// The fitted value of every parameter (the unchanged ones too), in program order.
     #[serde(skip)]
@@ -100,10 +139,25 @@ struct Fitter<'a> {
     rows: &'a [Row],
     /// For each parameter, the rows (indices) whose evidence uses it.
     users: Vec<Vec<usize>>,
+    min_objects: usize,
+    fit_sharpness: bool,
+}
+
+/// A fit: the factors, the sharpness and the passes it took.
+struct Fit {
+    values: Vec<f64>,
+    sharpness: f64,
+    passes: usize,
 }
 
 impl<'a> Fitter<'a> {
-    fn new(structure: &'a Structure, runs: &'a [RowRun], rows: &'a [Row]) -> Fitter<'a> {
+    fn new(
+        structure: &'a Structure,
+        runs: &'a [RowRun],
+        rows: &'a [Row],
+        min_objects: usize,
+        fit_sharpness: bool,
+    ) -> Fitter<'a> {
         let mut users: Vec<BTreeSet<usize>> = vec![BTreeSet::new(); structure.params.len()];
         for (i, run) in runs.iter().enumerate() {
             for p in run.params() {
@@ -117,25 +171,50 @@ impl<'a> Fitter<'a> {
             runs,
             rows,
             users: users.into_iter().map(|u| u.into_iter().collect()).collect(),
+            min_objects,
+            fit_sharpness,
         }
     }
 
-    fn row_ll(&self, i: usize, values: &[f64]) -> f64 {
+    fn row_ll(&self, i: usize, values: &[f64], k: f64) -> f64 {
         match (self.runs.get(i), self.rows.get(i)) {
             (Some(run), Some(row)) => {
-                -row_log_likelihood(row, &self.structure.replay(run, values)).0
+                -row_log_likelihood(row, &self.structure.replay_with(run, values, k)).0
             }
             _ => 0.0,
         }
     }
 
-    /// Coordinate search over the rows in `train` (a mask). Returns the values and the passes.
-    fn fit(&self, start: &[f64], train: &[bool]) -> (Vec<f64>, usize) {
+    /// The rows of `train` whose evidence uses parameter `p`, if they are of enough objects
+    /// for the factor to be fitted.
+    fn fitted_rows(&self, p: usize, train: &[bool]) -> Option<Vec<usize>> {
+        let rows: Vec<usize> = self
+            .users
+            .get(p)
+            .into_iter()
+            .flatten()
+            .copied()
+            .filter(|i| train.get(*i).copied().unwrap_or(false))
+            .collect();
+        let objects: BTreeSet<&str> = rows
+            .iter()
+            .filter_map(|i| self.rows.get(*i).map(|r| r.object.as_str()))
+            .collect();
+        (!rows.is_empty() && objects.len() >= self.min_objects).then_some(rows)
+    }
+
+    /// Coordinate search over the rows in `train` (a mask), the factors first, then k, each
+    /// pass.
+    fn fit(&self, start: &[f64], start_k: f64, train: &[bool]) -> Fit {
         let mut values = start.to_vec();
+        let mut k = start_k;
+        let trained: Vec<usize> = (0..self.rows.len())
+            .filter(|i| train.get(*i).copied().unwrap_or(false))
+            .collect();
         let mut ll: Vec<f64> = (0..self.rows.len())
             .map(|i| {
                 if train.get(i).copied().unwrap_or(false) {
-                    self.row_ll(i, &values)
+                    self.row_ll(i, &values, k)
                 } else {
                     0.0
                 }
@@ -146,17 +225,9 @@ impl<'a> Fitter<'a> {
             passes += 1;
             let mut changed = false;
             for p in 0..values.len() {
-                let rows: Vec<usize> = self
-                    .users
-                    .get(p)
-                    .into_iter()
-                    .flatten()
-                    .copied()
-                    .filter(|i| train.get(*i).copied().unwrap_or(false))
-                    .collect();
-                if rows.is_empty() {
+                let Some(rows) = self.fitted_rows(p, train) else {
                     continue;
-                }
+                };
                 let current = values.get(p).copied().unwrap_or(0.0);
                 let base: f64 = rows
                     .iter()
@@ -170,7 +241,7 @@ impl<'a> Fitter<'a> {
                     if let Some(slot) = values.get_mut(p) {
                         *slot = v;
                     }
-                    let each: Vec<f64> = rows.iter().map(|i| self.row_ll(*i, &values)).collect();
+                    let each: Vec<f64> = rows.iter().map(|i| self.row_ll(*i, &values, k)).collect();
                     let total: f64 = each.iter().sum();
                     if total > best.0 + MIN_GAIN {
                         best = (total, v, each);
@@ -188,11 +259,48 @@ impl<'a> Fitter<'a> {
                     }
                 }
             }
+            // k moves every row's probabilities at once.
+            let base: f64 = trained
+                .iter()
+                .map(|i| ll.get(*i).copied().unwrap_or(0.0))
+                .sum();
+            let mut best = (base, k, Vec::new());
+            let grid: &[f64] = if self.fit_sharpness {
+                &SHARPNESS_GRID
+            } else {
+                &[]
+            };
+            for &v in grid {
+                if v == k {
+                    continue;
+                }
+                let each: Vec<f64> = trained
+                    .iter()
+                    .map(|i| self.row_ll(*i, &values, v))
+                    .collect();
+                let total: f64 = each.iter().sum();
+                if total > best.0 + MIN_GAIN {
+                    best = (total, v, each);
+                }
+            }
+            if best.1 != k {
+                changed = true;
+                k = best.1;
+                for (i, l) in trained.iter().zip(best.2) {
+                    if let Some(slot) = ll.get_mut(*i) {
+                        *slot = l;
+                    }
+                }
+            }
             if !changed {
                 break;
             }
         }
-        (values, passes)
+        Fit {
+            values,
+            sharpness: k,
+            passes,
+        }
     }
 }
 
@@ -206,6 +314,7 @@ impl RowRun {
     }
 }
 
+/// The figures of a set of predictions (one per row) on the counted rows.
 fn figures(rows: &[Row], preds: &[Prediction], min_observations: u32) -> Figures {
     let results: Vec<super::RowResult> = rows
         .iter()
@@ -239,46 +348,85 @@ pub fn folds_by_object(rows: &[Row], k: usize) -> Vec<usize> {
         .collect()
 }
 
-/// Fits the factors on the counted rows and cross-validates the fit by object in `k` folds.
+/// How to calibrate.
+#[derive(Clone, Copy, Debug, PartialEq)]
+pub struct CalibrationSettings {
+    /// Rows with fewer observations are neither fitted nor counted.
+    pub min_observations: u32,
+    /// Folds of the cross-validation by object (at least 2).
+    pub folds: usize,
+    /// A factor is fitted only where its rule gave evidence on this many objects or more.
+    pub min_objects: usize,
+    /// Fit the softmax sharpness k too (else it stays as the rules give it).
+    pub fit_sharpness: bool,
+}
+
+/// Fits the factors and k on the counted rows and cross-validates the fit by object in
+/// `settings.folds` folds.
 pub fn calibrate(
     runs: &Runs,
     rows: &[Row],
     table: &str,
-    min_observations: u32,
-    k: usize,
+    settings: CalibrationSettings,
 ) -> Result<Calibration, EvaluationError> {
+    let CalibrationSettings {
+        min_observations,
+        folds: k,
+        min_objects,
+        fit_sharpness,
+    } = settings;
     if k < 2 {
         return Err(EvaluationError::Calibration(format!(
             "cross-validation needs at least 2 folds, got {k}"
         )));
     }
     let structure = &runs.structure;
-    let fitter = Fitter::new(structure, &runs.runs, rows);
+    let fitter = Fitter::new(structure, &runs.runs, rows, min_objects, fit_sharpness);
     let start = structure.values();
+    let start_k = runs
+        .runs
+        .first()
+        .map_or(engine::RunOptions::default().belief_sharpness, |r| {
+            r.prediction.sharpness
+        });
     let counted: Vec<bool> = rows.iter().map(|r| r.n >= min_observations).collect();
-    let replay_all = |values: &[f64]| -> Vec<Prediction> {
+    let replay_all = |values: &[f64], sharpness: f64| -> Vec<Prediction> {
         runs.runs
             .iter()
-            .map(|r| structure.replay(r, values))
+            .map(|r| structure.replay_with(r, values, sharpness))
             .collect()
     };
-    let current = figures(rows, &replay_all(&start), min_observations);
-    let (fitted, passes) = fitter.fit(&start, &counted);
-    let fit = figures(rows, &replay_all(&fitted), min_observations);
+    let current = figures(
+        rows,
+        &runs
+            .runs
+            .iter()
+            .map(|r| structure.replay(r, &start))
+            .collect::<Vec<_>>(),
+        min_observations,
+    );
+    let fitted = fitter.fit(&start, start_k, &counted);
+    let fit = figures(
+        rows,
+        &replay_all(&fitted.values, fitted.sharpness),
+        min_observations,
+    );
     let fold_of = folds_by_object(rows, k);
     let mut held_out: Vec<Option<Prediction>> = vec![None; rows.len()];
+    let mut fold_sharpness = Vec::with_capacity(k);
     for f in 0..k {
         let train: Vec<bool> = counted
             .iter()
             .zip(&fold_of)
             .map(|(c, g)| *c && *g != f)
             .collect();
-        let (values, _) = fitter.fit(&start, &train);
+        let fold = fitter.fit(&start, start_k, &train);
+        fold_sharpness.push(fold.sharpness);
         for (i, g) in fold_of.iter().enumerate() {
             if *g == f
                 && let (Some(slot), Some(run)) = (held_out.get_mut(i), runs.runs.get(i))
             {
-                *slot = Some(structure.replay(run, &values));
+                *slot = Some(structure.replay_with(run, &fold.values, fold.sharpness));
             }
         }
     }
@@ -295,10 +443,14 @@ pub fn calibrate(
         .filter(|(_, c)| **c)
         .flat_map(|(r, _)| r.params().collect::<Vec<_>>())
         .collect();
+    let movable = active
+        .iter()
+        .filter(|p| fitter.fitted_rows(**p, &counted).is_some())
+        .count();
     let changes = structure
         .params
         .iter()
-        .zip(&fitted)
+        .zip(&fitted.values)
         .filter(|(p, v)| p.value != **v)
         .map(|(p, v)| Change {
             rule: p.rule.clone(),
@@ -313,23 +465,31 @@ pub fn calibrate(
         table: table.to_string(),
         taxonomy: structure.taxonomy.clone(),
         min_observations,
-        parameters: active.len(),
-        passes,
+        min_objects,
+        parameters: movable,
+        too_few_objects: active.len() - movable,
+        sharpness: start_k,
+        fitted_sharpness: fitted.sharpness,
+        fold_sharpness,
+        passes: fitted.passes,
         folds: k,
         current,
         fit,
         cross_validation,
         changes,
-        values: fitted,
+        values: fitted.values,
     })
 }
 
 /// The knowledge base's files with the fitted numbers written in, each through the formatter
-/// (comments kept): (path as loaded, new text) for every file that changed.
+/// (comments kept): (path as loaded, new text) for every file that changed. `sharpness`, when
+/// given, is written into every rule that sets `planner.belief_sharpness` to a plain number;
+/// there must be one.
 pub fn rewrite(
     kb: &KnowledgeBase,
     params: &[Param],
     values: &[f64],
+    sharpness: Option<f64>,
 ) -> Result<Vec<(String, String)>, EvaluationError> {
     // (rule, suggest index) -> new value, for the changed factors only.
     let wanted: BTreeMap<(&str, usize), f64> = params
@@ -340,10 +500,22 @@ pub fn rewrite(
         .collect();
     let mut out = Vec::new();
     let mut done = 0;
+    let mut sharpness_written = 0;
     for f in kb.files() {
         let mut edits: Vec<(usize, usize, String)> = Vec::new();
         for item in &f.ast.items {
             let Item::Rule(rule) = item else { continue };
+            if let Some(k) = sharpness {
+                for a in &rule.actions {
+                    if let Action::Set { target, value, .. } = a
+                        && target.dotted() == "planner.belief_sharpness"
+                        && matches!(value.kind, ExprKind::Number { unit: None, .. })
+                    {
+                        edits.push((value.span.start, value.span.end, number(k)));
+                        sharpness_written += 1;
+                    }
+                }
+            }
             let suggests = rule.actions.iter().filter_map(|a| match a {
                 Action::Suggest { cf, .. } => Some(cf),
                 _ => None,
@@ -384,6 +556,11 @@ pub fn rewrite(
             )));
         }
         out.push((f.path.clone(), formatted));
+    }
+    if sharpness.is_some() && sharpness_written == 0 {
+        return Err(EvaluationError::Calibration(
+            "the fitted softmax sharpness has nowhere to go: no rule sets planner.belief_sharpness to a number (add one, e.g. `set planner.belief_sharpness = 4` in a rule for the hand the table is about)".to_string(),
+        ));
     }
     if done != wanted.len() {
         return Err(EvaluationError::Calibration(format!(

@@ -80,6 +80,7 @@ impl Grasp {
         }
     }
 
+    /// The grasp's Feix number, `None` for `platform`.
     pub fn feix(self) -> Option<u8> {
         match self {
             Grasp::Feix(n) => Some(n),

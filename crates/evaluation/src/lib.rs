@@ -9,6 +9,8 @@
 //! - `metrics.rs` the figures per row, in total, the confusion table and the per-rule table;
 //!   `render.rs` prints them as text, JSON, Markdown or HTML.
 
+#![warn(missing_docs)]
+
 pub mod calibrate;
 pub mod feix;
 pub mod mapping;
@@ -38,24 +40,46 @@ pub const DEFAULT_MIN_OBSERVATIONS: u32 = 5;
 #[derive(Debug, thiserror::Error)]
 pub enum EvaluationError {
     #[error("{file}:{line}: {message}")]
+    /// A line of the observation table cannot be read.
     Table {
+        /// The table, as named.
         file: String,
+        /// The 1-based line.
         line: usize,
+        /// What is wrong with it.
         message: String,
     },
+    /// The column mapping cannot be read, or names what the knowledge base lacks.
     #[error("{file}: {message}")]
-    Mapping { file: String, message: String },
-    #[error("{row}: {message}\nthe row's problem as the mapping wrote it:\n{text}")]
-    Row {
-        row: String,
+    Mapping {
+        /// The mapping file, as named.
+        file: String,
+        /// What is wrong with it.
         message: String,
+    },
+    #[error("{row}: {message}\nthe row's problem as the mapping wrote it:\n{text}")]
+    /// A row's problem, as the mapping wrote it, does not load.
+    Row {
+        /// The row (`object / task group`, line).
+        row: String,
+        /// Why the problem does not load.
+        message: String,
+        /// The problem text the mapping wrote, for finding the mapping entry at fault.
         text: String,
     },
     #[error("{0}")]
+    /// The taxonomy asked for cannot be compared with the Feix names of the table.
     Taxonomy(String),
+    /// The engine failed on a row's problem.
     #[error("{row}: inference failed: {message}")]
-    Inference { row: String, message: String },
+    Inference {
+        /// The row (`object / task group`, line).
+        row: String,
+        /// The engine's error.
+        message: String,
+    },
     #[error("{0}")]
+    /// The calibration cannot run or cannot write its numbers.
     Calibration(String),
 }
 
@@ -88,32 +112,37 @@ pub fn default_taxonomy(kb: &KnowledgeBase, hand: &str) -> &'static str {
 /// How to evaluate.
 #[derive(Clone, Debug)]
 pub struct Settings {
+    /// The taxonomy the grasps are ranked and compared in (`feix` or `cutkosky`).
     pub taxonomy: String,
+    /// Rows with fewer observations are left out of the totals.
     pub min_observations: u32,
+    /// How the engine runs on each row (firing limit, threshold).
     pub run: RunOptions,
 }
 
 /// The rules run over every row, with what recomputing needs.
 pub struct Runs {
+    /// The choice taxonomy's leaves and the rules' constants, the same for every row.
     pub structure: Structure,
+    /// One run per row of the table, in table order.
     pub runs: Vec<RowRun>,
 }
 
 impl Runs {
-    /// Rows whose ranking recomputed from the evidence at the rules' own factors differs from
-    /// the engine's (0 unless a rule's conditions read beliefs).
+    /// Rows whose ranking or probabilities recomputed from the evidence at the rules' own
+    /// factors differ from the engine's (0 unless a rule's conditions read beliefs).
     pub fn mismatches(&self) -> usize {
         let values = self.structure.values();
         self.runs
             .iter()
             .filter(|r| {
                 let p = self.structure.replay(r, &values);
+                let differ =
+                    |a: &[f64], b: &[f64]| a.iter().zip(b).any(|(a, b)| (a - b).abs() > 1e-9);
                 p.ranked != r.prediction.ranked
                     || p.chosen != r.prediction.chosen
-                    || p.beliefs
-                        .iter()
-                        .zip(&r.prediction.beliefs)
-                        .any(|(a, b)| (a - b).abs() > 1e-9)
+                    || differ(&p.beliefs, &r.prediction.beliefs)
+                    || differ(&p.probabilities, &r.prediction.probabilities)
             })
             .count()
     }
@@ -148,17 +177,30 @@ pub fn run_rows(
 /// Everything `evaluate` reports.
 #[derive(Clone, Debug, Serialize)]
 pub struct Evaluation {
+    /// The format tag, [`EVALUATION_FORMAT`].
     pub format: &'static str,
+    /// The table, as named on the command line.
     pub table: String,
+    /// The taxonomy the grasps were ranked and compared in.
     pub taxonomy: String,
+    /// The hand the mapping puts in every problem.
     pub hand: String,
+    /// Rows with fewer observations are listed but left out of `totals`.
     pub min_observations: u32,
+    /// The floor of a probability in the log-loss ([`predict::PROBABILITY_FLOOR`]).
     pub probability_floor: f64,
+    /// The softmax sharpness k of the probabilities, when every row used the same (a rule may
+    /// set `planner.belief_sharpness` for some problems only).
+    pub belief_sharpness: Option<f64>,
+    /// The figures over the rows with at least `min_observations` grasps.
     pub totals: Totals,
     /// The same figures over every row, whatever its number of observations.
     pub all_rows: Totals,
+    /// First choice against majority, counted rows.
     pub confusion: Confusion,
+    /// Every rule that fired on a counted row, in program order.
     pub rules: Vec<RuleStat>,
+    /// Every row's figures, in table order.
     pub rows: Vec<RowResult>,
 }
 
@@ -210,6 +252,10 @@ pub fn evaluate(
         })
         .collect();
     let all_rows = metrics::totals(&all, rows, &predictions);
+    let belief_sharpness = predictions
+        .first()
+        .map(|p| p.sharpness)
+        .filter(|k| predictions.iter().all(|p| (p.sharpness - k).abs() <= 1e-12));
     Ok(Evaluation {
         format: EVALUATION_FORMAT,
         table: table_name.to_string(),
@@ -217,6 +263,7 @@ pub fn evaluate(
         hand: mapping.hand().to_string(),
         min_observations: settings.min_observations,
         probability_floor: predict::PROBABILITY_FLOOR,
+        belief_sharpness,
         totals,
         all_rows,
         confusion,

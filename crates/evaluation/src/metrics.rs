@@ -6,8 +6,9 @@
 //! - observed: the first choice was seen at least once; share: the observations it covers;
 //! - top-3 agreement: the majority is in the top 3; reciprocal rank: 1 / the majority's rank
 //!   (0 when not ranked);
-//! - log-loss: the mean over the row's observations of -ln p(grasp), p the beliefs read as
-//!   probabilities (`Prediction::probability`), floored at [`PROBABILITY_FLOOR`]. Observations
+//! - log-loss: the mean over the row's observations of -ln p(grasp), p the engine's probability
+//!   (the softmax of the beliefs, `Prediction::probability`), floored at [`PROBABILITY_FLOOR`]
+//!   for a grasp that was ruled out or that the hand cannot form. Observations
 //!   outside the Feix taxonomy (`platform`) cannot be given a probability: they are counted as
 //!   unmatched and left out of the log-loss, and they count against every other figure.
 //!
@@ -25,32 +26,48 @@ use super::table::Row;
 /// One row's figures.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RowResult {
+    /// The 1-based line of the row in the table.
     pub line: usize,
+    /// The object's name.
     pub object: String,
+    /// The task group.
     pub task: String,
+    /// Grasps observed on the row.
     pub n: u32,
     /// In the totals (n at least the threshold).
     pub counted: bool,
+    /// The first choice, a Feix name (`None` when the engine chose nothing).
     pub first: Option<String>,
+    /// The first three of the ranking.
     pub top3: Vec<String>,
+    /// The most observed grasp.
     pub majority: Option<String>,
+    /// The first choice was observed at least once.
     pub observed: bool,
+    /// The share of the row's observations the first choice covers.
     pub share: f64,
+    /// The first choice is the most observed grasp.
     pub first_is_majority: bool,
+    /// The most observed grasp is among the first three.
     pub top3_agreement: bool,
     /// Some grasp of the top 3 was observed.
     pub top3_observed: bool,
+    /// 1 / the rank of the most observed grasp (0 when not ranked).
     pub reciprocal_rank: f64,
     /// None when no observation is in the taxonomy.
     pub log_loss: Option<f64>,
+    /// Observations outside the taxonomy (`platform`).
     pub unmatched: u32,
+    /// Rules that fired on the row, in program order.
     pub fired: Vec<String>,
 }
 
 /// Figures over the counted rows.
 #[derive(Clone, Debug, Default, PartialEq, Serialize)]
 pub struct Totals {
+    /// Rows counted.
     pub rows: usize,
+    /// Observed grasps on those rows.
     pub observations: u64,
     /// Observations outside the taxonomy (`platform`).
     pub unmatched: u64,
@@ -62,10 +79,13 @@ pub struct Totals {
     pub coverage: f64,
     /// Mean over rows of the share the first choice covers.
     pub mean_share: f64,
+    /// Share of rows whose first choice is the most observed grasp.
     pub first_is_majority: f64,
     /// Share of rows with the majority in the top 3.
     pub top3_agreement: f64,
+    /// Share of rows where some grasp of the top 3 was observed.
     pub top3_observed: f64,
+    /// Mean over rows of 1 / the rank of the most observed grasp.
     pub mean_reciprocal_rank: f64,
     /// Mean -ln p per matched observation.
     pub log_loss: f64,
@@ -234,7 +254,9 @@ pub fn confusion(rows: &[RowResult], table: &[Row], predictions: &[&Prediction])
 /// One `suggest` of a rule, measured on the rows the rule fired on.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct SuggestionStat {
+    /// The node suggested (`cutkosky.power`).
     pub node: String,
+    /// The factor, when it is a constant.
     pub cf: Option<f64>,
     /// Observations (of those rows) that fell in the node's subtree.
     pub observed: u64,
@@ -245,12 +267,17 @@ pub struct SuggestionStat {
 /// One rule, on the counted rows it fired on.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct RuleStat {
+    /// The rule's name.
     pub rule: String,
+    /// Where it is (`rules/human.rules:40:1`).
     pub location: String,
+    /// Counted rows it fired on.
     pub rows: usize,
+    /// Observations of those rows.
     pub observations: u64,
     /// Share of those rows whose first choice was observed.
     pub first_observed: f64,
+    /// Each of its `suggest` actions on a comparable taxonomy, in source order.
     pub suggestions: Vec<SuggestionStat>,
 }
 

@@ -8,10 +8,15 @@
 //! its ancestors) and the ranking change. The ranking repeats the engine's order: eligible
 //! first, belief (compared at 1e-9), realised before approximated, deeper first, declaration
 //! order. A test compares the two on every row of the shipped table.
+//!
+//! Probability: one definition serves the engine, `evaluate` and `calibrate`: the engine's
+//! softmax of the beliefs over the eligible grasps (`engine::cf::softmax`, sharpness k from
+//! `planner.belief_sharpness` or the engine's default). A row's run keeps the k its inference
+//! used; a replay may try another (calibration fits k).
 
 use std::collections::BTreeMap;
 
-use engine::cf::combine_all;
+use engine::cf::{combine_all, softmax};
 use engine::{Inference, Realisation};
 use kb::KnowledgeBase;
 use taxonomy::Taxonomy;
@@ -19,7 +24,8 @@ use taxonomy::Taxonomy;
 use super::EvaluationError;
 use super::feix::{Grasp, feix_of};
 
-/// Floor of a probability in the log-loss, so that a grasp given no chance costs ln(1000) per
+/// Floor of a probability in the log-loss, so that an observed grasp the rules gave no chance
+/// (ruled out, or one the hand cannot form: the softmax gives it 0) costs ln(1000) per
 /// observation rather than infinity.
 pub const PROBABILITY_FLOOR: f64 = 1e-3;
 
@@ -30,6 +36,12 @@ pub struct Prediction {
     pub ranked: Vec<u8>,
     /// Their beliefs, in the same order.
     pub beliefs: Vec<f64>,
+    /// Their probabilities, in the same order: the engine's softmax over every eligible grasp
+    /// (`RankedGrasp::probability`), so they sum to 1 less what eligible grasps with no Feix
+    /// number take.
+    pub probabilities: Vec<f64>,
+    /// The softmax sharpness k the probabilities were computed with.
+    pub sharpness: f64,
     /// Whether `ranked[0]` is the engine's choice (its belief is above the threshold).
     pub chosen: bool,
 }
@@ -55,21 +67,13 @@ impl Prediction {
         self.ranked.iter().position(|r| *r == f).map(|i| i + 1)
     }
 
-    /// The beliefs read as probabilities: each ranked grasp's positive belief over their sum
-    /// (evenly over the ranked grasps when none is positive); 0 for grasps not ranked.
+    /// The probability of a grasp: the engine's, 0 for grasps not ranked (excluded, or not
+    /// formed by the hand).
     pub fn probability(&self, g: Grasp) -> f64 {
-        let Some(i) = g
-            .feix()
+        g.feix()
             .and_then(|f| self.ranked.iter().position(|r| *r == f))
-        else {
-            return 0.0;
-        };
-        let total: f64 = self.beliefs.iter().map(|b| b.max(0.0)).sum();
-        if total > 0.0 {
-            self.beliefs.get(i).map_or(0.0, |b| b.max(0.0) / total)
-        } else {
-            1.0 / self.ranked.len() as f64
-        }
+            .and_then(|i| self.probabilities.get(i).copied())
+            .unwrap_or(0.0)
     }
 }
 
@@ -85,6 +89,7 @@ pub enum Cf {
 /// One `suggest NODE cf X` with a constant X: what calibration may change.
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct Param {
+    /// The rule's name.
     pub rule: String,
     /// Which of the rule's `suggest` actions (0-based, in source order).
     pub index: usize,
@@ -110,9 +115,11 @@ struct Leaf {
 /// What stays the same for every row: the choice taxonomy's leaves and the rules' constants.
 #[derive(Clone, Debug)]
 pub struct Structure {
+    /// The choice taxonomy (`feix` or `cutkosky`).
     pub taxonomy: String,
     leaves: Vec<Leaf>,
     node_index: BTreeMap<String, usize>,
+    /// Every constant factor of a `suggest`, in program order: what calibration may change.
     pub params: Vec<Param>,
     /// Feix grasps under each node a rule suggests (`cutkosky.power` -> 1, 2, 3, ...).
     subtree: BTreeMap<String, Vec<u8>>,
@@ -122,6 +129,7 @@ pub struct Structure {
 /// One row's run: the engine's prediction and what recomputing it needs.
 #[derive(Clone, Debug)]
 pub struct RowRun {
+    /// The engine's prediction.
     pub prediction: Prediction,
     /// Rules that fired (program order, each once).
     pub fired: Vec<String>,
@@ -225,15 +233,19 @@ impl Structure {
     pub fn row_run(&self, kb: &KnowledgeBase, inf: &Inference) -> RowRun {
         let mut ranked = Vec::new();
         let mut beliefs = Vec::new();
+        let mut probabilities = Vec::new();
         for g in inf.ranked.iter().filter(|g| g.eligible) {
             if let Some(f) = feix_of(&self.taxonomy, g.number) {
                 ranked.push(f);
                 beliefs.push(g.belief);
+                probabilities.push(g.probability);
             }
         }
         let prediction = Prediction {
             ranked,
             beliefs,
+            probabilities,
+            sharpness: inf.belief_sharpness,
             chosen: inf.chosen.is_some(),
         };
         let by_leaf: BTreeMap<&str, (bool, Realisation)> = inf
@@ -292,8 +304,14 @@ impl Structure {
         }
     }
 
-    /// The prediction of a row under other certainty factors (`values`, in `params` order).
+    /// The prediction of a row under other certainty factors (`values`, in `params` order),
+    /// with the softmax sharpness the row's inference used.
     pub fn replay(&self, run: &RowRun, values: &[f64]) -> Prediction {
+        self.replay_with(run, values, run.prediction.sharpness)
+    }
+
+    /// The prediction of a row under other certainty factors and another softmax sharpness k.
+    pub fn replay_with(&self, run: &RowRun, values: &[f64], sharpness: f64) -> Prediction {
         let n = self.node_index.len();
         let mut own: Vec<Vec<f64>> = vec![Vec::new(); n];
         for (node, cf) in &run.evidence {
@@ -330,17 +348,25 @@ impl Structure {
             .collect();
         cands.sort_by_key(|c| (c.0, c.1, c.2, c.3, c.4));
         let chosen = cands.first().is_some_and(|c| !c.0 && c.5 > self.min_belief);
+        // The engine's softmax, over every eligible grasp (a Cutkosky grasp with no Feix
+        // number takes its share too), in the sorted order.
+        let eligible: Vec<Option<f64>> = cands.iter().map(|c| (!c.0).then_some(c.5)).collect();
+        let shares = softmax(&eligible, sharpness);
         let mut ranked = Vec::new();
         let mut beliefs = Vec::new();
-        for c in cands.iter().filter(|c| !c.0) {
+        let mut probabilities = Vec::new();
+        for (c, p) in cands.iter().zip(shares).filter(|(c, _)| !c.0) {
             if let Some(f) = c.6 {
                 ranked.push(f);
                 beliefs.push(c.5);
+                probabilities.push(p);
             }
         }
         Prediction {
             ranked,
             beliefs,
+            probabilities,
+            sharpness,
             chosen,
         }
     }

@@ -4,14 +4,16 @@
 use std::fmt::Write as _;
 
 use super::Evaluation;
-use super::metrics::{Confusion, RowResult, RuleStat, Totals};
+use super::metrics::{Confusion, RowResult, RuleStat};
 
 /// Which rows to list.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum RowsShown {
     /// The rows in the totals.
     Counted,
+    /// Every row.
     All,
+    /// No row list.
     None,
 }
 
@@ -36,7 +38,12 @@ fn shown(e: &Evaluation, which: RowsShown) -> impl Iterator<Item = &RowResult> {
 }
 
 /// The figures as (label, value) lines, shared by every format.
-fn figure_lines(t: &Totals, floor: f64) -> Vec<(&'static str, String)> {
+fn figure_lines(e: &Evaluation) -> Vec<(&'static str, String)> {
+    let t = &e.totals;
+    let k = e.belief_sharpness.map_or_else(
+        || "as each row's rules set it".to_string(),
+        |k| format!("k = {k}"),
+    );
     vec![
         (
             "first choice observed at all",
@@ -66,9 +73,9 @@ fn figure_lines(t: &Totals, floor: f64) -> Vec<(&'static str, String)> {
         (
             "log-loss",
             format!(
-                "{} nats per observation (p floored at {})",
+                "{} nats per observation (p the engine's probability, softmax {k}, floored at {})",
                 num(t.log_loss),
-                floor
+                e.probability_floor
             ),
         ),
         ("no choice", rows_text(t.no_choice)),
@@ -105,7 +112,7 @@ pub fn text(e: &Evaluation, rows: RowsShown) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "{}", heading(e));
     let _ = writeln!(s, "{}:", totals_heading(e));
-    for (k, v) in figure_lines(&e.totals, e.probability_floor) {
+    for (k, v) in figure_lines(e) {
         let _ = writeln!(s, "  {k:<30} {v}");
     }
     let a = &e.all_rows;
@@ -276,7 +283,7 @@ pub fn markdown(e: &Evaluation, rows: RowsShown) -> String {
         md_escape(&totals_heading(e))
     );
     let _ = writeln!(s, "| figure | value |\n|---|---|");
-    for (k, v) in figure_lines(&e.totals, e.probability_floor) {
+    for (k, v) in figure_lines(e) {
         let _ = writeln!(s, "| {k} | {v} |");
     }
     let c = &e.confusion;
@@ -400,7 +407,7 @@ th.col span {{ writing-mode: vertical-rl; transform: rotate(180deg); white-space
         esc(&heading(e)),
         esc(&totals_heading(e))
     );
-    for (k, v) in figure_lines(&e.totals, e.probability_floor) {
+    for (k, v) in figure_lines(e) {
         let _ = writeln!(s, "<tr><th>{}</th><td>{}</td></tr>", esc(k), esc(&v));
     }
     s.push_str("</table>\n<h2>Confusion: first choice (rows) against majority (columns)</h2>\n");

@@ -21,7 +21,9 @@ use super::feix::{Grasp, parse_grasp};
 pub struct Observed {
     /// As the table spells it.
     pub name: String,
+    /// The grasp it names in Feix terms, or unmatched.
     pub grasp: Grasp,
+    /// How often it was observed.
     pub count: u32,
 }
 
@@ -30,9 +32,11 @@ pub struct Observed {
 pub struct Row {
     /// Where the row is: the CSV line (1-based, the header is line 1) or the JSON row (1-based).
     pub line: usize,
+    /// The object's name.
     pub object: String,
     /// The object's three dimensions in cm, as given (the Yale table: largest first).
     pub dims_cm: [f64; 3],
+    /// Mass in grams.
     pub mass_g: f64,
     /// Every other column as text (label-count columns as their most frequent label).
     pub columns: BTreeMap<String, String>,
