@@ -68,7 +68,7 @@ pub fn constant(e: &Expr, taxonomies: &Taxonomies) -> Result<Value, ConstError> 
             let l = constant(lo, taxonomies)?;
             let h = constant(hi, taxonomies)?;
             if let Err(m) = l.compare(&h) {
-                return fail(e.span, m);
+                return fail(e.span, m.to_string());
             }
             Ok(Value::range(l, h))
         }

@@ -342,8 +342,8 @@ impl Evaluator<'_, '_> {
     fn member(&self, x: &Value, coll: &Value) -> Result<bool, Missing> {
         match coll {
             Value::Range(r) => {
-                let lo = x.compare(&r.0).map_err(Missing::Error)?;
-                let hi = x.compare(&r.1).map_err(Missing::Error)?;
+                let lo = x.compare(&r.0).map_err(|e| Missing::Error(e.to_string()))?;
+                let hi = x.compare(&r.1).map_err(|e| Missing::Error(e.to_string()))?;
                 Ok(lo != Ordering::Less && hi != Ordering::Greater)
             }
             Value::List(items) => {
@@ -354,7 +354,7 @@ impl Evaluator<'_, '_> {
                         }
                         continue;
                     }
-                    if x.equals(item).map_err(Missing::Error)? {
+                    if x.equals(item).map_err(|e| Missing::Error(e.to_string()))? {
                         return Ok(true);
                     }
                 }
@@ -514,10 +514,13 @@ pub(crate) fn element(list: &Value, index: &Value) -> Result<Value, String> {
 
 pub(crate) fn compare(op: CmpOp, l: &Value, r: &Value) -> Result<bool, Missing> {
     match op {
-        CmpOp::Eq => l.equals(r).map_err(Missing::Error),
-        CmpOp::Ne => l.equals(r).map(|b| !b).map_err(Missing::Error),
+        CmpOp::Eq => l.equals(r).map_err(|e| Missing::Error(e.to_string())),
+        CmpOp::Ne => l
+            .equals(r)
+            .map(|b| !b)
+            .map_err(|e| Missing::Error(e.to_string())),
         _ => {
-            let o = l.compare(r).map_err(Missing::Error)?;
+            let o = l.compare(r).map_err(|e| Missing::Error(e.to_string()))?;
             Ok(match op {
                 CmpOp::Lt => o == Ordering::Less,
                 CmpOp::Le => o != Ordering::Greater,

@@ -40,7 +40,7 @@ pub use slot_display::{Shown, SlotDisplay};
 pub use trace::{
     CallRecord, Effect, Evidence, FactView, Failure, FailureDetail, Firing, RuleReport, Trace,
 };
-pub use value::{EntityRef, LineIndex, Location, Name, NodeRef, Provenance, Value};
+pub use value::{CompareError, EntityRef, LineIndex, Location, Name, NodeRef, Provenance, Value};
 
 #[cfg(test)]
 mod tests;

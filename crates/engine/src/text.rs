@@ -3,24 +3,9 @@
 use dsl::ast::{Expr, ExprKind, UnaryOp};
 use units::format_number;
 
-/// Binding power of an expression's top operator, loosest lowest (as in the grammar).
-fn precedence(e: &Expr) -> u8 {
-    match &e.kind {
-        ExprKind::Binary { op, .. } => op.precedence(),
-        ExprKind::Range { .. } => 5,
-        ExprKind::Unary {
-            op: UnaryOp::Not, ..
-        } => 3,
-        ExprKind::Unary {
-            op: UnaryOp::Neg, ..
-        } => 8,
-        _ => 9,
-    }
-}
-
 fn wrap(e: &Expr, min: u8) -> String {
     let s = expr_text(e);
-    if precedence(e) < min {
+    if e.precedence() < min {
         format!("({s})")
     } else {
         s

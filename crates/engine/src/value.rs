@@ -189,11 +189,11 @@ impl Value {
     /// Equality as the language defines it: quantities of one dimension compare with a relative
     /// tolerance of 1e-9 (so `85 mm == 0.085 m`), a symbol equals a string of the same text,
     /// lists compare element-wise. Values of incomparable types are an error.
-    pub fn equals(&self, other: &Value) -> Result<bool, String> {
+    pub fn equals(&self, other: &Value) -> Result<bool, CompareError> {
         match (self, other) {
             (Value::Quantity(a), Value::Quantity(b)) => {
                 if !same_dim(a, b) {
-                    return Err(format!("cannot compare {} with {}", a.dim, b.dim));
+                    return Err(CompareError::dimensions(a, b));
                 }
                 Ok(approx_eq(a.value, b.value))
             }
@@ -214,36 +214,75 @@ impl Value {
             }
             (Value::Range(a), Value::Range(b)) => Ok(a.0.equals(&b.0)? && a.1.equals(&b.1)?),
             (Value::Record(a), Value::Record(b)) => Ok(a == b),
-            (a, b) => Err(format!(
-                "cannot compare {} with {}",
-                a.type_name(),
-                b.type_name()
-            )),
+            (a, b) => Err(CompareError::Types {
+                left: a.type_name(),
+                right: b.type_name(),
+            }),
         }
     }
 
     /// Order for `<`, `<=`, `>`, `>=`: quantities of one dimension (with the tolerance of
     /// [`Value::equals`]), or texts alphabetically.
-    pub fn compare(&self, other: &Value) -> Result<Ordering, String> {
+    pub fn compare(&self, other: &Value) -> Result<Ordering, CompareError> {
         match (self, other) {
             (Value::Quantity(a), Value::Quantity(b)) => {
                 if !same_dim(a, b) {
-                    return Err(format!("cannot compare {} with {}", a.dim, b.dim));
+                    return Err(CompareError::dimensions(a, b));
                 }
                 if approx_eq(a.value, b.value) {
                     Ok(Ordering::Equal)
                 } else {
                     a.value
                         .partial_cmp(&b.value)
-                        .ok_or_else(|| "cannot order NaN".to_string())
+                        .ok_or(CompareError::NotANumber)
                 }
             }
             (Value::Symbol(a) | Value::Str(a), Value::Symbol(b) | Value::Str(b)) => Ok(a.cmp(b)),
-            (a, b) => Err(format!(
-                "cannot order {} and {}",
-                a.type_name(),
-                b.type_name()
-            )),
+            (a, b) => Err(CompareError::Unordered {
+                left: a.type_name(),
+                right: b.type_name(),
+            }),
+        }
+    }
+}
+
+/// Why two values cannot be compared ([`Value::equals`]) or ordered ([`Value::compare`]).
+#[derive(Clone, Debug, PartialEq, thiserror::Error)]
+pub enum CompareError {
+    /// Quantities of different dimensions: a mass and a length.
+    #[error("cannot compare {left} with {right}")]
+    Dimensions {
+        /// The left side's dimension, as it prints.
+        left: String,
+        /// The right side's dimension.
+        right: String,
+    },
+    /// Values of types that do not compare: a number and a symbol.
+    #[error("cannot compare {left} with {right}")]
+    Types {
+        /// The left side's type ([`Value::type_name`]).
+        left: String,
+        /// The right side's type.
+        right: String,
+    },
+    /// Values of types that have no order: two lists.
+    #[error("cannot order {left} and {right}")]
+    Unordered {
+        /// The left side's type ([`Value::type_name`]).
+        left: String,
+        /// The right side's type.
+        right: String,
+    },
+    /// A quantity that is not a number (NaN).
+    #[error("cannot order NaN")]
+    NotANumber,
+}
+
+impl CompareError {
+    fn dimensions(a: &Quantity, b: &Quantity) -> CompareError {
+        CompareError::Dimensions {
+            left: a.dim.to_string(),
+            right: b.dim.to_string(),
         }
     }
 }
@@ -272,16 +311,7 @@ impl fmt::Display for Value {
             Value::Symbol(s) => f.write_str(s),
             Value::Str(s) => write!(f, "\"{s}\""),
             Value::Node(n) => write!(f, "{n}"),
-            Value::List(xs) => {
-                f.write_str("[")?;
-                for (i, x) in xs.iter().enumerate() {
-                    if i > 0 {
-                        f.write_str(", ")?;
-                    }
-                    write!(f, "{x}")?;
-                }
-                f.write_str("]")
-            }
+            Value::List(xs) => dsl::format::write_list(f, xs.iter()),
             Value::Range(r) => write!(f, "{} .. {}", r.0, r.1),
             Value::Record(fields) => {
                 f.write_str("{")?;
