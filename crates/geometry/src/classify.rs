@@ -27,32 +27,47 @@ use serde::Serialize;
 use super::frame::OrientedBox;
 use super::sampling::SurfaceSample;
 
+/// Width of the volume-ratio term (the object's volume over its box's, against the shape's ideal).
 pub const VOLUME_SIGMA: f64 = 0.15;
+/// Width of the surface-residual term (the samples' distance to the fitted shape, relative to its size).
 pub const RESIDUAL_SIGMA: f64 = 0.08;
 /// Width of the flatness terms (fractions of area).
 pub const FLAT_SIGMA: f64 = 0.3;
 /// A normal within this angle (degrees) of a box axis counts as facing that axis.
 pub const FLAT_ANGLE_DEG: f64 = 15.0;
+/// Width of the roundness term (how evenly the normals turn about the axis).
 pub const ROUND_SIGMA: f64 = 0.1;
+/// Thickness over width below which an object is a thin plate.
 pub const THIN_PLATE_RATIO: f64 = 0.2;
+/// Length over width above which an object is a bar.
 pub const BAR_RATIO: f64 = 3.0;
+/// Length over diameter below which a cylinder is a disk.
 pub const DISK_RATIO: f64 = 0.5;
+/// Width (in log ratio) of the logistic step at each of those ratios.
 pub const SPLIT_WIDTH: f64 = 0.15;
 
 /// The shape classes rules are written about.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum ShapeClass {
+    /// A rectangular block.
     Box,
+    /// A circular cylinder.
     Cylinder,
+    /// A sphere.
     Sphere,
+    /// A cylinder shorter than its diameter is wide.
     Disk,
+    /// A plate much thinner than it is wide.
     ThinPlate,
+    /// A bar much longer than it is wide.
     Bar,
+    /// None of the others fits.
     Irregular,
 }
 
 impl ShapeClass {
+    /// Every class, in declaration order.
     pub const ALL: [ShapeClass; 7] = [
         ShapeClass::Box,
         ShapeClass::Cylinder,
@@ -94,14 +109,18 @@ impl std::fmt::Display for ShapeClass {
 /// One class and its score.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct ClassScore {
+    /// The class.
     pub class: ShapeClass,
+    /// How well the object fits it, in [0, 1].
     pub score: f64,
 }
 
 /// The classifier's verdict.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Classification {
+    /// The best class.
     pub class: ShapeClass,
+    /// Its score, in [0, 1].
     pub score: f64,
     /// Every other class, best first.
     pub runner_up: Vec<ClassScore>,

@@ -9,25 +9,42 @@ use serde::Serialize;
 /// A problem that makes a mesh unusable.
 #[derive(Debug, Clone, PartialEq, thiserror::Error)]
 pub enum MeshError {
+    /// No vertices or no triangles.
     #[error("the mesh is empty: it has {what}")]
-    Empty { what: &'static str },
+    Empty {
+        /// What the mesh has (`no vertices`, `no triangles`).
+        what: &'static str,
+    },
+    /// A vertex coordinate is infinite or NaN.
     #[error("vertex {vertex} has a non-finite coordinate ({x}, {y}, {z})")]
     NonFinite {
+        /// The vertex, numbered from 0 in file order.
         vertex: usize,
+        /// Its x coordinate.
         x: f64,
+        /// Its y coordinate.
         y: f64,
+        /// Its z coordinate.
         z: f64,
     },
+    /// A triangle names a vertex that does not exist.
     #[error("triangle {triangle} refers to vertex {index}, but there are only {vertices} vertices")]
     IndexOutOfRange {
+        /// The triangle, numbered from 0.
         triangle: usize,
+        /// The index it names.
         index: usize,
+        /// How many vertices there are.
         vertices: usize,
     },
+    /// Every triangle has zero area.
     #[error(
         "all {triangles} triangles are degenerate (zero area after merging duplicate vertices)"
     )]
-    AllDegenerate { triangles: usize },
+    AllDegenerate {
+        /// How many triangles there were.
+        triangles: usize,
+    },
 }
 
 /// Why a PLY file cannot be read.
@@ -143,56 +160,106 @@ pub enum ParseError {
 /// Any error of the geometry layer.
 #[derive(Debug, thiserror::Error)]
 pub enum GeometryError {
+    /// The file cannot be read.
     #[error("{}: cannot read the file: {source}", path.display())]
     Read {
+        /// The file.
         path: PathBuf,
+        /// The operating system's error.
         source: std::io::Error,
     },
+    /// The file's extension names no mesh format understood.
     #[error("{}: unsupported mesh format {extension:?} (expected .obj, .stl or .ply)", path.display())]
-    UnsupportedFormat { path: PathBuf, extension: String },
+    UnsupportedFormat {
+        /// The file.
+        path: PathBuf,
+        /// Its extension, lower case.
+        extension: String,
+    },
+    /// The file does not parse as its format.
     #[error("{}: not a valid {format} file: {source}", path.display())]
     Parse {
+        /// The file.
         path: PathBuf,
+        /// `OBJ`, `STL` or `PLY`.
         format: &'static str,
+        /// The loader's error.
         source: ParseError,
     },
+    /// The file's mesh is unusable.
     #[error("{}: {source}", path.display())]
-    Mesh { path: PathBuf, source: MeshError },
+    Mesh {
+        /// The file.
+        path: PathBuf,
+        /// What is wrong with its mesh.
+        source: MeshError,
+    },
+    /// A mesh built in memory is unusable.
     #[error(transparent)]
     InvalidMesh(#[from] MeshError),
+    /// The scale is not a positive, finite number.
     #[error("invalid scale {0}: it must be a positive, finite number of metres per file unit")]
     InvalidScale(f64),
+    /// A primitive's dimension is not a positive, finite length.
     #[error("{shape}: {field} must be positive and finite, got {value} m")]
     InvalidDimension {
+        /// The primitive.
         shape: &'static str,
+        /// The dimension.
         field: &'static str,
+        /// Its value (m).
         value: f64,
     },
+    /// A capsule shorter than its diameter.
     #[error(
         "capsule: length {length} m is shorter than its diameter {diameter} m (length is tip to tip)"
     )]
-    CapsuleTooShort { length: f64, diameter: f64 },
+    CapsuleTooShort {
+        /// Length tip to tip (m).
+        length: f64,
+        /// Diameter (m).
+        diameter: f64,
+    },
+    /// The mass is not a positive, finite number (kg).
     #[error("mass must be positive and finite, got {0} kg")]
     InvalidMass(f64),
+    /// The density is not a positive, finite number (kg/m^3).
     #[error("density must be positive and finite, got {0} kg/m^3")]
     InvalidDensity(f64),
+    /// Mass and density both given, and they disagree.
     #[error(
         "mass {mass} kg and density {density} kg/m^3 disagree: the volume {volume} m^3 at that density weighs {implied} kg"
     )]
     InconsistentMass {
+        /// The mass given (kg).
         mass: f64,
+        /// The density given (kg/m^3).
         density: f64,
+        /// The object's volume (m^3).
         volume: f64,
+        /// The mass that density gives (kg).
         implied: f64,
     },
+    /// Neither the mesh nor its convex hull encloses a volume.
     #[error("the object encloses no volume and its convex hull is flat or degenerate ({reason})")]
-    NoVolume { reason: String },
+    NoVolume {
+        /// Why the hull is unusable.
+        reason: String,
+    },
+    /// The collision library has no test for these shapes.
     #[error("the collision library cannot test {what}")]
-    Unsupported { what: &'static str },
+    Unsupported {
+        /// The pair of shapes.
+        what: &'static str,
+    },
+    /// A query parameter is out of range.
     #[error("invalid parameter {name} = {value}: {expected}")]
     InvalidParameter {
+        /// The parameter.
         name: &'static str,
+        /// Its value.
         value: f64,
+        /// What it must be.
         expected: &'static str,
     },
 }
@@ -202,32 +269,67 @@ pub enum GeometryError {
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum GeometryWarning {
     /// Triangles of zero area (after welding) were dropped.
-    DegenerateTrianglesDropped { count: usize },
+    DegenerateTrianglesDropped {
+        /// How many.
+        count: usize,
+    },
     /// Triangles repeating another triangle's three vertices were dropped.
-    DuplicateTrianglesDropped { count: usize },
+    DuplicateTrianglesDropped {
+        /// How many.
+        count: usize,
+    },
     /// Edges used by one triangle only: the surface has holes.
-    OpenEdges { count: usize },
+    OpenEdges {
+        /// How many.
+        count: usize,
+    },
     /// Edges shared by more than two triangles.
-    NonManifoldEdges { count: usize },
+    NonManifoldEdges {
+        /// How many.
+        count: usize,
+    },
     /// The mesh is made of several disconnected pieces.
-    MultipleBodies { bodies: usize },
+    MultipleBodies {
+        /// How many.
+        bodies: usize,
+    },
     /// Neighbouring triangles disagreed on orientation; this many were flipped to agree.
-    WindingFixed { flipped: usize },
+    WindingFixed {
+        /// Triangles flipped.
+        flipped: usize,
+    },
     /// Patches (triangles joined through manifold edges) that cannot be oriented consistently:
     /// a non-orientable surface.
-    WindingNotFixable { patches: usize },
+    WindingNotFixable {
+        /// How many patches.
+        patches: usize,
+    },
     /// Patches whose normals pointed inward were turned inside out.
-    InvertedBodiesFixed { patches: usize },
+    InvertedBodiesFixed {
+        /// How many patches.
+        patches: usize,
+    },
     /// The size after scaling is implausible for a graspable object.
     AbsurdSize {
+        /// The largest extent after scaling (m).
         largest_extent_m: f64,
+        /// The scale applied (m per file unit).
         scale: f64,
+        /// What scale the file probably meant.
         hint: String,
     },
     /// Mass properties were computed from a substitute shape.
-    MassPropertiesFallback { reason: String, fallback: String },
+    MassPropertiesFallback {
+        /// Why the mesh's own could not be used.
+        reason: String,
+        /// The substitute shape.
+        fallback: String,
+    },
     /// No mass or density was given.
-    DensityAssumed { density: f64 },
+    DensityAssumed {
+        /// The density assumed (kg/m^3).
+        density: f64,
+    },
 }
 
 impl fmt::Display for GeometryWarning {

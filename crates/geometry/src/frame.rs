@@ -32,12 +32,16 @@ pub struct OrientedBox {
 /// Plain numbers of an oriented box for facts and JSON.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct BoxFacts {
+    /// Centre of the box (m).
     pub centre: [f64; 3],
+    /// The box's axes (unit, right-handed), longest extent first.
     pub axes: [[f64; 3]; 3],
+    /// Full side lengths along the axes (m), longest first.
     pub extents: [f64; 3],
 }
 
 impl OrientedBox {
+    /// The box as plain numbers for the rules.
     pub fn facts(&self) -> BoxFacts {
         BoxFacts {
             centre: [self.centre.x, self.centre.y, self.centre.z],

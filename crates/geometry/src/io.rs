@@ -12,8 +12,11 @@ use super::mesh::RawMesh;
 /// The mesh formats understood, chosen by file extension (case-insensitive).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum MeshFormat {
+    /// Wavefront OBJ.
     Obj,
+    /// STL, ASCII or binary.
     Stl,
+    /// PLY, ASCII or binary.
     Ply,
 }
 

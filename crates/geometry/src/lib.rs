@@ -18,6 +18,8 @@
 //! For three-finger hands, [`contact_triples`] returns contacts for the mechanics layer to rank.
 //! Nothing here depends on `mechanics`: friction enters only as the angles passed in.
 
+#![warn(missing_docs)]
+
 mod cache;
 mod convert;
 

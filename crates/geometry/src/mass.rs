@@ -33,7 +33,12 @@ pub enum MassSpec {
     /// Density in kg/m^3; the mass follows from the volume.
     Density(f64),
     /// Both given: they must agree within [`MASS_DENSITY_TOLERANCE`]; the mass is kept.
-    MassAndDensity { mass: f64, density: f64 },
+    MassAndDensity {
+        /// Total mass (kg).
+        mass: f64,
+        /// Density (kg/m^3).
+        density: f64,
+    },
     /// Neither given: [`DEFAULT_DENSITY`] with a warning.
     Unspecified,
 }
@@ -102,12 +107,17 @@ pub enum MassSource {
 /// Volume, mass, centre of mass and inertia about the centre of mass (model axes).
 #[derive(Debug, Clone, PartialEq)]
 pub struct MassProperties {
+    /// Enclosed volume (m^3).
     pub volume: f64,
+    /// Mass (kg).
     pub mass: f64,
+    /// Density (kg/m^3).
     pub density: f64,
+    /// Centre of mass, model frame (m).
     pub centre_of_mass: Point3<f64>,
     /// Inertia tensor about the centre of mass, in the model's axes (kg m^2).
     pub inertia: Matrix3<f64>,
+    /// Where mass and density came from.
     pub source: MassSource,
 }
 

@@ -32,19 +32,29 @@ pub type RawMesh = (Vec<Point3<f64>>, Vec<[u32; 3]>);
 /// Topology and repair counts found while building a mesh.
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 pub struct MeshReport {
+    /// Vertices as read.
     pub input_vertices: usize,
+    /// Triangles as read.
     pub input_triangles: usize,
+    /// Vertices welded onto another within the weld tolerance.
     pub merged_vertices: usize,
+    /// Triangles of zero area dropped.
     pub degenerate_dropped: usize,
+    /// Triangles repeating another's vertices dropped.
     pub duplicates_dropped: usize,
+    /// Edges used by one triangle only.
     pub open_edges: usize,
+    /// Edges shared by more than two triangles.
     pub non_manifold_edges: usize,
+    /// Connected pieces.
     pub bodies: usize,
     /// Every edge is shared by exactly two triangles.
     pub watertight: bool,
     /// After repair, every manifold edge is used in opposite directions by its two triangles.
     pub winding_consistent: bool,
+    /// Triangles flipped to agree with their neighbours.
     pub winding_flipped: usize,
+    /// Surface patches turned inside out because their normals pointed inward.
     pub inverted_bodies_flipped: usize,
 }
 

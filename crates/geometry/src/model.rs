@@ -32,8 +32,18 @@ pub const CLASSIFIER_SAMPLES: usize = 1024;
 #[derive(Debug, Clone, PartialEq, Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum ModelSource {
-    Primitive { primitive: Primitive },
-    Mesh { path: Option<PathBuf>, scale: f64 },
+    /// A primitive shape.
+    Primitive {
+        /// The shape.
+        primitive: Primitive,
+    },
+    /// A mesh, from a file or built in memory.
+    Mesh {
+        /// The file, if read from one.
+        path: Option<PathBuf>,
+        /// Metres per file unit.
+        scale: f64,
+    },
 }
 
 /// A solid object ready for the planner's geometric queries. Units: metres, kilograms, model frame.
@@ -57,6 +67,7 @@ pub struct ObjectModel {
 /// Plain, serialisable facts about an object, for rules and reports.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct ObjectFacts {
+    /// The shape class.
     pub class: ShapeClass,
     /// Fit score of `class` in [0, 1].
     pub score: f64,
@@ -64,24 +75,37 @@ pub struct ObjectFacts {
     pub runner_up: Vec<ClassScore>,
     /// Oriented-box side lengths, longest first (m).
     pub extents: [f64; 3],
+    /// Longest extent of the principal box (m).
     pub length: f64,
+    /// Middle extent (m).
     pub width: f64,
+    /// Shortest extent (m).
     pub thickness: f64,
     /// For round classes (cylinder, disk, sphere).
     pub diameter: Option<f64>,
+    /// Enclosed volume (m^3).
     pub volume: f64,
+    /// Mass (kg).
     pub mass: f64,
+    /// Density (kg/m^3).
     pub density: f64,
+    /// Centre of mass, model frame (m).
     pub centre_of_mass: [f64; 3],
     /// Unit principal axes (rows), in the order of `extents`.
     pub principal_axes: [[f64; 3]; 3],
     /// Moments of inertia about the principal axes through the centre of mass (kg m^2).
     pub principal_moments: [f64; 3],
+    /// The principal box.
     pub oriented_box: BoxFacts,
+    /// Whether the mesh is closed.
     pub watertight: bool,
+    /// Connected pieces of the mesh.
     pub bodies: usize,
+    /// Triangles of the mesh.
     pub triangles: usize,
+    /// Where mass and density came from.
     pub mass_source: MassSource,
+    /// Where the model came from.
     pub source: ModelSource,
     /// Human-readable warnings.
     pub warnings: Vec<String>,
@@ -230,6 +254,7 @@ impl ObjectModel {
         m
     }
 
+    /// Where the model came from.
     pub fn source(&self) -> &ModelSource {
         &self.source
     }
@@ -292,18 +317,22 @@ impl ObjectModel {
         &self.mesh
     }
 
+    /// Volume, mass, centre of mass and inertia.
     pub fn mass_properties(&self) -> &MassProperties {
         &self.mass
     }
 
+    /// The principal-axes box.
     pub fn oriented_box(&self) -> &OrientedBox {
         &self.obb
     }
 
+    /// The shape class and its scores.
     pub fn classification(&self) -> &Classification {
         &self.classification
     }
 
+    /// What was repaired or assumed while building the model.
     pub fn warnings(&self) -> &[GeometryWarning] {
         &self.warnings
     }

@@ -126,6 +126,7 @@ pub struct FacePairParams {
     pub max_angle: f64,
     /// Width range along the closing direction (m).
     pub min_width: f64,
+    /// Largest width (m).
     pub max_width: f64,
     /// Smallest overlap area kept (m^2).
     pub min_overlap_area: f64,
@@ -172,8 +173,9 @@ impl FacePairParams {
 /// A pair of opposite facets a jaw can close on.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FacePair {
-    /// Indices into the facet list the pair was found in.
+    /// Index of facet a in the facet list the pair was found in.
     pub facet_a: usize,
+    /// Index of facet b.
     pub facet_b: usize,
     /// Closing direction v_o (unit), from face a towards face b.
     pub closing: Vector3<f64>,
@@ -183,11 +185,13 @@ pub struct FacePair {
     pub psi: f64,
     /// Overlap of the two facets on the mid-plane: outer rings, each a closed list of 3-D points.
     pub overlap: Vec<Vec<Point3<f64>>>,
+    /// Area of the two outlines' overlap on the mid-plane (m^2).
     pub overlap_area: f64,
     /// Centroid of the overlap, on the mid-plane.
     pub overlap_centroid: Point3<f64>,
-    /// Where the line along v_o through the overlap centroid meets face a and face b.
+    /// Where the line along v_o through the overlap centroid meets face a.
     pub contact_a: Point3<f64>,
+    /// Where the closing line through the overlap's centroid meets facet b.
     pub contact_b: Point3<f64>,
     frame: MidPlane,
     overlap_2d: MultiPolygon<f64>,
@@ -233,8 +237,11 @@ pub enum PairRejection {
 /// One facet pair that was refused, with the numbers that refused it.
 #[derive(Debug, Clone, Copy, PartialEq, serde::Serialize)]
 pub struct RejectedPair {
+    /// Index of facet a.
     pub facet_a: usize,
+    /// Index of facet b.
     pub facet_b: usize,
+    /// Why the pair was rejected.
     pub reason: PairRejection,
     /// Angle between n_a and -n_b (rad).
     pub psi: f64,
@@ -281,7 +288,9 @@ impl PairCensus {
 /// Face pairs and the census of the search that found them.
 #[derive(Debug, Clone, PartialEq)]
 pub struct FacePairSearch {
+    /// The pairs kept, best first.
     pub pairs: Vec<FacePair>,
+    /// How many pairs were tried and why the others were rejected.
     pub census: PairCensus,
 }
 

@@ -30,24 +30,33 @@ pub const CAP_STACKS: usize = 16;
 pub enum Primitive {
     /// A box with full side lengths along x, y, z.
     Box {
+        /// Side lengths (m).
         size: [f64; 3],
     },
     /// A circular cylinder along z.
     Cylinder {
+        /// Radius (m).
         radius: f64,
+        /// Length along z (m).
         length: f64,
     },
+    /// A sphere about the origin.
     Sphere {
+        /// Radius (m).
         radius: f64,
     },
     /// A circular cone along z, apex at +z.
     Cone {
+        /// Base radius (m).
         radius: f64,
+        /// Height along z (m).
         length: f64,
     },
     /// A capsule along z; `length` is tip to tip and at least the diameter.
     Capsule {
+        /// Radius (m).
         radius: f64,
+        /// Length tip to tip (m).
         length: f64,
     },
 }
