@@ -22,7 +22,7 @@ use super::explain::why_fact;
 use super::help;
 use super::input::{first_word, skip_trivia};
 use super::session::{Reply, Run, Session};
-use super::stated::{BuildFailure, Origin, Override, build_problem};
+use super::session_problem::{BuildFailure, Origin, Override, build_problem};
 
 /// Kinds whose facts `set` may change.
 const SETTABLE: [&str; 5] = ["object", "task", "hand", "scene", "planner"];

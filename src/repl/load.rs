@@ -11,7 +11,7 @@ use crate::dsl::source::FileKind;
 use crate::kb::{KB_EXTENSIONS, KnowledgeBase};
 
 use super::session::{ExtraFile, Reply, Session, read_base, read_text};
-use super::stated::{Origin, Stated};
+use super::session_problem::{Origin, Stated};
 
 /// Each rule's source text and location, by name.
 fn rule_texts(kb: &KnowledgeBase) -> BTreeMap<String, (String, String)> {

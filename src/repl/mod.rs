@@ -26,7 +26,7 @@ mod load;
 pub mod piped;
 mod report;
 mod session;
-mod stated;
+mod session_problem;
 mod statements;
 pub mod terminal;
 

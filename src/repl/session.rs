@@ -16,7 +16,7 @@ use crate::planner::Plan;
 use crate::problem::Problem;
 
 use super::input::{EntryKind, classify};
-use super::stated::{Override, Stated};
+use super::session_problem::{Override, Stated};
 
 /// How a session starts.
 #[derive(Clone, Debug)]

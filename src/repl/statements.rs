@@ -13,7 +13,7 @@ use crate::dsl::source::{FileId, FileKind, SourceMap};
 use crate::kb::KbError;
 
 use super::session::{Reply, Session, TypedSource};
-use super::stated::{Origin, Stated, replace};
+use super::session_problem::{Origin, Stated, replace};
 
 /// `text` with every byte outside `keep` blanked (newlines stay), so offsets, lines and the
 /// kept items are unchanged.

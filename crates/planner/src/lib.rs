@@ -23,6 +23,7 @@
 pub mod candidates;
 pub mod collision;
 pub mod drawing;
+mod error;
 pub mod evaluate;
 pub mod filters;
 pub mod phases;
@@ -40,12 +41,11 @@ use std::path::Path;
 use nalgebra::Point3;
 
 use engine::{Inference, RunOptions};
-use geometry::GeometryError;
 use kb::KnowledgeBase;
-use mechanics::MechanicsError;
 use problem::{LoadOptions, Problem, load_file};
 use units::GRAVITY;
 
+pub use error::{PlanError, PlanFileError};
 pub use filters::{Reason, Tally};
 pub use result::{Plan, SCHEMA, Status};
 
@@ -57,36 +57,6 @@ use result::{
     ObjectSummary, Phase, Pose, Posture, RealisationInfo, Settings, TaskSummary,
 };
 use settings::{HandModel, LoadModel, PlannerParams};
-
-/// Why a plan could not be made (bad input: exit 2). A plan that finds no grip is not an error:
-/// it is a [`Plan`] with status `no_grasp`.
-#[derive(Debug, thiserror::Error)]
-pub enum PlanError {
-    /// The hand lacks, or has a bad, dimension.
-    #[error("hand {hand}: `{slot}` {message}")]
-    Hand {
-        hand: String,
-        slot: &'static str,
-        message: String,
-    },
-    #[error("geometry: {0}")]
-    Geometry(#[from] GeometryError),
-    #[error("mechanics: {0}")]
-    Mechanics(#[from] MechanicsError),
-}
-
-/// Why [`plan_file`] failed: the problem did not load (with diagnostics rendered as text), the
-/// engine failed, or the plan did.
-#[derive(Debug, thiserror::Error)]
-pub enum PlanFileError {
-    /// The problem file did not load: its diagnostics, rendered like a compiler's.
-    #[error("{}", .0.render().trim_end())]
-    Load(Box<problem::LoadFailure>),
-    #[error("inference: {0}")]
-    Engine(#[from] engine::EngineError),
-    #[error(transparent)]
-    Plan(#[from] PlanError),
-}
 
 /// Loads `path`, runs inference and plans.
 pub fn plan_file(

@@ -18,6 +18,8 @@
 //! - The library's materials are `material` entities.
 
 mod case;
+mod context;
+mod error;
 mod file;
 mod object;
 mod resting;
@@ -25,28 +27,24 @@ mod resting;
 use std::any::Any;
 use std::path::{Path, PathBuf};
 
-use dsl::ast::{CaseDecl, EntityDecl, EntityKind, ExprKind, Item, Property, SourceFile, Span};
-use dsl::diagnostic::{Diagnostic, Label, code};
-use dsl::source::FileId;
+use context::Ctx;
+use dsl::ast::{CaseDecl, EntityDecl, EntityKind, ExprKind, Item, SourceFile, Span};
 use dsl::suggest::closest;
 use engine::{
     EngineError, Inference, Input, InputEntity, LineIndex, Location, Provenance, RunOptions,
     Session, Value, constant,
 };
-use geometry::{GeometryError, ObjectModel};
+use geometry::ObjectModel;
 use kb::{FrictionTable, KnowledgeBase, LibraryEntity};
 use units::{Dim, Quantity};
 
 pub use case::{
     CaseEnv, CaseFile, CaseFileError, CaseFileReport, CaseOutcome, Check, run_case, run_case_file,
 };
+pub use error::{PROBLEM_FILE, ProblemError};
 pub use file::{LoadFailure, Loaded, load_file, problem_diagnostic};
 pub use object::AS_GIVEN;
 pub use resting::{StablePose, stable_poses};
-
-/// The file the labels of a [`ProblemError::Invalid`] point into until the error is placed in a
-/// source map: the loader reads one text and does not know its id there.
-pub const PROBLEM_FILE: FileId = FileId(0);
 
 /// Friction assumed when the table has no entry for the pair (rules/schema.facts).
 pub const DEFAULT_FRICTION: f64 = 0.5;
@@ -60,36 +58,6 @@ pub const DEFAULT_HAND: &str = "human";
 pub struct LoadOptions {
     /// A library hand that replaces the problem's hand (`--hand NAME`).
     pub hand: Option<String>,
-}
-
-/// Why a problem could not be loaded.
-#[derive(Debug, thiserror::Error)]
-pub enum ProblemError {
-    /// Something wrong in the problem's text: a coded diagnostic whose labels point into the
-    /// problem's file as [`PROBLEM_FILE`] ([`problem_diagnostic`] places it in a source map),
-    /// and the line and column where it starts.
-    #[error("{location}: error[{}]: {}", diagnostic.code, diagnostic.message)]
-    Invalid {
-        /// Where the primary label starts.
-        location: Location,
-        /// The message, its code and its labels.
-        diagnostic: Box<Diagnostic>,
-    },
-    /// The object's geometry could not be built.
-    #[error("{location}: {source}")]
-    Geometry {
-        file: String,
-        span: Span,
-        location: Location,
-        source: Box<GeometryError>,
-    },
-    /// `--hand` names no library hand.
-    #[error("unknown hand `{name}`{hint} (the library has: {known})")]
-    UnknownHand {
-        name: String,
-        hint: String,
-        known: String,
-    },
 }
 
 /// One obstacle of the scene (metres, in the problem's frame).
@@ -118,70 +86,6 @@ pub struct Problem {
     pub notes: Vec<String>,
     /// The knowledge base's friction table, for the friction builtin.
     pub friction: FrictionTable,
-}
-
-/// Reading context: the file's name, its line index and the folder mesh paths are relative to.
-pub(crate) struct Ctx<'a> {
-    pub file: &'a str,
-    pub lines: &'a LineIndex,
-    pub base_dir: Option<&'a Path>,
-    pub kb: &'a KnowledgeBase,
-}
-
-impl<'a> Ctx<'a> {
-    fn new(
-        file: &'a str,
-        lines: &'a LineIndex,
-        base_dir: Option<&'a Path>,
-        kb: &'a KnowledgeBase,
-    ) -> Ctx<'a> {
-        Ctx {
-            file,
-            lines,
-            base_dir,
-            kb,
-        }
-    }
-
-    /// A type or value error at `span` (code E0203, as the checker reports a value of the wrong
-    /// kind).
-    pub fn invalid(&self, span: Span, message: impl Into<String>) -> ProblemError {
-        ProblemError::Invalid {
-            location: self.lines.locate(span.start),
-            diagnostic: Box::new(
-                Diagnostic::error(code::TYPE, message).with_label(Label::primary(
-                    PROBLEM_FILE,
-                    span,
-                    String::new(),
-                )),
-            ),
-        }
-    }
-
-    pub fn given(&self, span: Span) -> Provenance {
-        Provenance::Given {
-            location: Some(self.lines.locate(span.start)),
-        }
-    }
-
-    pub fn value(&self, p: &Property) -> Result<Value, ProblemError> {
-        constant(&p.value, self.kb.taxonomies())
-            .map_err(|e| self.invalid(e.span, format!("`{}`: {}", p.key.name, e.message)))
-    }
-
-    pub fn quantity(&self, p: &Property, dim: Dim, what: &str) -> Result<Quantity, ProblemError> {
-        match self.value(p)? {
-            Value::Quantity(q) if q.dim == dim => Ok(q),
-            other => Err(self.invalid(
-                p.value.span,
-                format!(
-                    "`{}` must be a {what}, got {} ({other})",
-                    p.key.name,
-                    other.type_name()
-                ),
-            )),
-        }
-    }
 }
 
 fn library_provenance(e: &LibraryEntity, loc: &Location) -> Provenance {
@@ -528,35 +432,6 @@ pub fn friction_for(
     }
 }
 
-fn lengths3(ctx: &Ctx<'_>, v: &Value, span: Span, what: &str) -> Result<[f64; 3], ProblemError> {
-    let items = v.as_list().unwrap_or(&[]);
-    let qs: Vec<f64> = items
-        .iter()
-        .filter_map(|x| {
-            x.as_quantity()
-                .filter(|q| q.dim == Dim::LENGTH)
-                .map(|q| q.value)
-        })
-        .collect();
-    match qs.as_slice() {
-        [x, y, z] if items.len() == 3 => Ok([*x, *y, *z]),
-        _ => Err(ctx.invalid(span, format!("{what} must be three lengths [x, y, z]"))),
-    }
-}
-
-/// Three lengths that are sizes (a box's or an obstacle's): each positive and finite.
-fn sizes3(ctx: &Ctx<'_>, v: &Value, span: Span, what: &str) -> Result<[f64; 3], ProblemError> {
-    let size = lengths3(ctx, v, span, what)?;
-    if size.iter().all(|s| s.is_finite() && *s > 0.0) {
-        Ok(size)
-    } else {
-        Err(ctx.invalid(
-            span,
-            format!("{what} must be three positive lengths, got {v}"),
-        ))
-    }
-}
-
 /// `hand.opening` and `hand.min_opening` / `max_opening` complete each other: with
 /// `from_opening` and an opening range, its ends become the min and max (those in `keep` stay as
 /// they are); otherwise a min and a max make the opening.
@@ -652,8 +527,10 @@ fn scene(ctx: &Ctx<'_>, e: &EntityDecl) -> Result<SceneParts, ProblemError> {
                     let v = constant(&a.value, ctx.kb.taxonomies())
                         .map_err(|e| ctx.invalid(e.span, e.message))?;
                     match a.name.as_ref().map(|n| n.name.as_str()) {
-                        Some("size") | None => size = Some(sizes3(ctx, &v, a.value.span, "size")?),
-                        Some("at") => at = lengths3(ctx, &v, a.value.span, "at")?,
+                        Some("size") | None => {
+                            size = Some(context::sizes3(ctx, &v, a.value.span, "size")?)
+                        }
+                        Some("at") => at = context::lengths3(ctx, &v, a.value.span, "at")?,
                         Some(other) => {
                             return Err(ctx.invalid(
                                 a.span,

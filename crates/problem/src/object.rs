@@ -8,7 +8,8 @@ use engine::{InputEntity, Provenance, Value, constant};
 use geometry::{MassSpec, ObjectModel, Primitive};
 use units::{Dim, Quantity};
 
-use super::{Ctx, ProblemError};
+use super::context::Ctx;
+use super::error::ProblemError;
 
 /// What the block says about the shape.
 enum ShapeSpec {
@@ -94,7 +95,7 @@ fn primitive(ctx: &Ctx<'_>, e: &Expr) -> Result<Primitive, ProblemError> {
             ("box", "size") => {
                 let v = constant(&a.value, ctx.kb.taxonomies())
                     .map_err(|e| ctx.invalid(e.span, e.message))?;
-                size = Some(super::sizes3(ctx, &v, a.value.span, "size")?);
+                size = Some(super::context::sizes3(ctx, &v, a.value.span, "size")?);
             }
             (_, "diameter") if shape != "box" => {
                 diameter = Some(length_arg(ctx, &a.value, "diameter")?)
@@ -187,7 +188,7 @@ fn pose(ctx: &Ctx<'_>, e: &Expr) -> Result<Placed, ProblemError> {
             "at" => {
                 let v = constant(&a.value, ctx.kb.taxonomies())
                     .map_err(|e| ctx.invalid(e.span, e.message))?;
-                at = super::lengths3(ctx, &v, a.value.span, "at")?;
+                at = super::context::lengths3(ctx, &v, a.value.span, "at")?;
                 // Beyond this the mesh's coordinates lose the precision grips need.
                 if at.iter().any(|x| x.abs() > MAX_POSITION) {
                     return Err(ctx.invalid(
@@ -384,7 +385,7 @@ pub(super) fn load(
             )
         }
     };
-    let mut model = model.map_err(|source| super::ProblemError::Geometry {
+    let mut model = model.map_err(|source| ProblemError::Geometry {
         file: ctx.file.to_string(),
         span,
         location: ctx.lines.locate(span.start),
