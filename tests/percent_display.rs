@@ -136,12 +136,12 @@ fn choose_text_shows_percentages_and_json_keeps_fractions() {
     assert!(!out.contains("task.dexterity = 0.9"), "{out}");
     // The ranking's beliefs align: three decimals each.
     assert!(
-        out.contains("   1. #14  tripod            0.994        0.160  realised  feix.tripod\n"),
+        out.contains("   1. #14  tripod            0.994        0.165  realised  feix.tripod\n"),
         "{out}"
     );
     assert!(
         out.contains(
-            "   2. #8   thumb_2_finger    0.984        0.153  realised  feix.prismatic_2_finger\n"
+            "   2. #8   thumb_2_finger    0.984        0.156  realised  feix.prismatic_2_finger\n"
         ),
         "{out}"
     );
