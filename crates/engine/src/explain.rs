@@ -1,6 +1,6 @@
 //! The explanation API: `why NODE`, `why-not NODE` and `compare A B`, read from the record kept
 //! during inference ([`super::Trace`], [`super::Inference::nodes`]). Each answer is plain
-//! serialisable data; `super::render` prints it as text.
+//! serialisable data; the renderer prints it as text.
 
 use std::collections::BTreeSet;
 

@@ -1,8 +1,7 @@
 //! The engine's compiled form of rules: expressions with paths resolved to facts, locals, nodes
 //! or symbols and units to SI; conditions and actions; rules with what they read; the program
 //! that holds them with its slot names and its index from what is read to the rules reading it.
-//! [`super::compile`] lowers the syntax tree into these types; evaluation and the agenda read
-//! them.
+//! The compiler lowers the syntax tree into these types; evaluation and the agenda read them.
 
 use std::collections::BTreeSet;
 use std::fmt;

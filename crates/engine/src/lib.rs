@@ -13,6 +13,7 @@
 pub mod builtins;
 pub mod cf;
 mod compile;
+mod conclude;
 mod constant;
 mod eval;
 mod explain;
@@ -29,13 +30,14 @@ mod value;
 
 pub use builtins::{Args, Builtin, BuiltinError, CallContext, FactSource, FnBuiltin, Registry};
 pub use compile::{CompileEnv, PLURAL_KINDS, RuleSource, SINGLETON_KINDS};
+pub use conclude::run;
 pub use constant::{ConstError, constant};
 pub use explain::{Comparison, ExplainError, Side, Why, WhyNot, WhyNotReason};
 pub use inference::{
-    Choice, EvidenceItem, Exclusion, Inference, NodeBelief, RankedGrasp, Realisation, Stats,
+    Choice, EvidenceItem, Exclusion, Inference, NodeBelief, Note, RankedGrasp, Realisation, Stats,
 };
 pub use ir::{CompiledExpr, Program, Rule};
-pub use run::{EngineError, Input, InputEntity, InputFact, Note, RunOptions, Session, run};
+pub use run::{EngineError, Input, InputEntity, InputFact, RunOptions, Session};
 pub use slot_display::{Shown, SlotDisplay};
 pub use trace::{
     CallRecord, Effect, Evidence, FactView, Failure, FailureDetail, Firing, RuleReport, Trace,

@@ -27,6 +27,7 @@ use units::Dim;
 
 use super::cf;
 use super::eval::{CallCache, Evaluator, Missing, Read, compare, entity_value};
+use super::inference::Note;
 use super::ir::{
     ActionKind, CExpr, CompiledExpr, CondKind, NodeTarget, NotePart, Program, ReadKey, Sym,
 };
@@ -34,6 +35,11 @@ use super::memory::{FactId, Memory};
 use super::slot_display::{Shown, SlotDisplay};
 use super::trace::{CallRecord, Effect, FactView, Failure, FailureDetail, Firing};
 use super::value::{Name, Provenance, Value};
+
+/// The softmax sharpness k of the grasps' probabilities when neither the rules nor the caller
+/// set one: a grasp with belief 0.5 more than another is e^2 = 7.4 times as probable (the
+/// calibration against human grasp choices may fit another; docs/KNOWLEDGE.md).
+pub const DEFAULT_BELIEF_SHARPNESS: f64 = 4.0;
 
 /// Settings of one inference.
 #[derive(Clone, Debug)]
@@ -55,7 +61,7 @@ impl Default for RunOptions {
             firing_limit: 1000,
             taxonomy: None,
             min_belief: 0.0,
-            belief_sharpness: super::inference::DEFAULT_BELIEF_SHARPNESS,
+            belief_sharpness: DEFAULT_BELIEF_SHARPNESS,
         }
     }
 }
@@ -202,17 +208,6 @@ pub(crate) struct ExclusionRec {
     pub firing: u32,
 }
 
-/// A note recorded by a rule.
-#[derive(Clone, Debug, PartialEq, serde::Serialize)]
-pub struct Note {
-    /// The note's text, with its `{...}` parts filled in.
-    pub text: String,
-    /// The rule and firing, or `None` for notes of the problem loader.
-    pub rule: Option<Name>,
-    /// The firing that recorded it, for a rule's note.
-    pub firing: Option<u32>,
-}
-
 /// Working memory plus the agenda: one problem's inference, resumable after new facts.
 pub struct Session<'p> {
     pub(crate) prog: &'p Program,
@@ -311,29 +306,7 @@ impl<'p> Session<'p> {
         }
     }
 
-    /// Fires rules until none is active. Returns the result of inference; may be called again
-    /// after [`Session::assert`] to continue from the current state.
-    pub fn run(
-        &mut self,
-        ext: &dyn Any,
-        opts: &RunOptions,
-    ) -> Result<super::Inference, EngineError> {
-        self.fire_all(ext, opts)?;
-        super::inference::build(self, opts, false)
-    }
-
-    /// [`Session::run`] for a session that is not needed afterwards: the result takes the
-    /// session's records instead of copying them.
-    pub fn finish(
-        mut self,
-        ext: &dyn Any,
-        opts: &RunOptions,
-    ) -> Result<super::Inference, EngineError> {
-        self.fire_all(ext, opts)?;
-        super::inference::build(&mut self, opts, true)
-    }
-
-    fn fire_all(&mut self, ext: &dyn Any, opts: &RunOptions) -> Result<(), EngineError> {
+    pub(crate) fn fire_all(&mut self, ext: &dyn Any, opts: &RunOptions) -> Result<(), EngineError> {
         let prog = self.prog;
         loop {
             self.evaluate_dirty(ext);
@@ -939,14 +912,4 @@ impl<'p> Session<'p> {
             reason,
         });
     }
-}
-
-/// Runs one problem to the end: a [`Session`] over `input`, fired to quiescence.
-pub fn run(
-    prog: &Program,
-    input: &Input,
-    ext: &dyn Any,
-    opts: &RunOptions,
-) -> Result<super::Inference, EngineError> {
-    Session::new(prog, input).finish(ext, opts)
 }

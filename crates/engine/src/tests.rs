@@ -1529,10 +1529,7 @@ fn a_failed_comparison_prints_both_sides_as_its_fact_prints() {
 #[test]
 fn probabilities_are_the_softmax_of_the_eligible_beliefs() {
     let inf = explained();
-    assert_eq!(
-        inf.belief_sharpness,
-        super::inference::DEFAULT_BELIEF_SHARPNESS
-    );
+    assert_eq!(inf.belief_sharpness, super::run::DEFAULT_BELIEF_SHARPNESS);
     let k = inf.belief_sharpness;
     let eligible: Vec<&super::RankedGrasp> = inf.ranked.iter().filter(|g| g.eligible).collect();
     let z: f64 = eligible.iter().map(|g| (k * g.belief).exp()).sum();

@@ -8,7 +8,7 @@ use serde::Serialize;
 use super::slot_display::Shown;
 use super::value::{EntityRef, Location, Name, NodeRef, Provenance, Value};
 
-/// A fact as it stood when read (or at the end of inference, in [`super::Inference::facts`]).
+/// A fact as it stood when read (or at the end of inference, in the inference's `facts`).
 /// Its name and text are computed when asked for (and when serialised, as `fact` and `text`).
 #[derive(Clone, Debug, PartialEq)]
 pub struct FactView {
