@@ -53,6 +53,28 @@ fn check_mu(mu: f64) -> Result<f64, MechanicsError> {
     super::error::non_negative("mu", mu)
 }
 
+/// The angles between the line joining two contacts (point, unit inward normal; both of one
+/// dimension) and each contact's normal: at contact 0 towards contact 1, at contact 1 back.
+fn contact_angles(
+    c1: (&[f64], &[f64]),
+    c2: (&[f64], &[f64]),
+) -> Result<(f64, f64), MechanicsError> {
+    let dot = |a: &[f64], b: &[f64]| a.iter().zip(b).map(|(x, y)| x * y).sum::<f64>();
+    let d: Vec<f64> = c2.0.iter().zip(c1.0).map(|(b, a)| b - a).collect();
+    let len = dot(&d, &d).sqrt();
+    if len <= 1e-12 * (1.0 + dot(c1.0, c1.0).sqrt()) {
+        return Err(MechanicsError::contact(
+            1,
+            "point",
+            "coincides with contact 0: the two-finger test needs distinct contacts",
+        ));
+    }
+    let u: Vec<f64> = d.iter().map(|x| x / len).collect();
+    let a1 = dot(&u, c1.1).clamp(-1.0, 1.0).acos();
+    let a2 = (-dot(&u, c2.1)).clamp(-1.0, 1.0).acos();
+    Ok((a1, a2))
+}
+
 /// Nguyen's test for a planar two-finger grasp: `antipodal` is force closure.
 pub fn nguyen_planar(
     c1: &PlanarContact,
@@ -62,18 +84,10 @@ pub fn nguyen_planar(
     let mu = check_mu(mu)?;
     let f1 = planar_frame(0, c1)?;
     let f2 = planar_frame(1, c2)?;
-    let d = f2.point - f1.point;
-    let len = d.norm();
-    if len <= 1e-12 * (1.0 + f1.point.coords.norm()) {
-        return Err(MechanicsError::contact(
-            1,
-            "point",
-            "coincides with contact 0: the two-finger test needs distinct contacts",
-        ));
-    }
-    let u = d / len;
-    let a1 = u.dot(&f1.normal).clamp(-1.0, 1.0).acos();
-    let a2 = (-u).dot(&f2.normal).clamp(-1.0, 1.0).acos();
+    let (a1, a2) = contact_angles(
+        (f1.point.coords.as_slice(), f1.normal.as_slice()),
+        (f2.point.coords.as_slice(), f2.normal.as_slice()),
+    )?;
     Ok(nguyen(a1, a2, mu))
 }
 
@@ -83,18 +97,10 @@ pub fn nguyen_spatial(c1: &Contact, c2: &Contact, mu: f64) -> Result<NguyenTest,
     let mu = check_mu(mu)?;
     let f1 = contact_frame(0, c1)?;
     let f2 = contact_frame(1, c2)?;
-    let d = f2.point - f1.point;
-    let len = d.norm();
-    if len <= 1e-12 * (1.0 + f1.point.coords.norm()) {
-        return Err(MechanicsError::contact(
-            1,
-            "point",
-            "coincides with contact 0: the two-finger test needs distinct contacts",
-        ));
-    }
-    let u = d / len;
-    let a1 = u.dot(&f1.normal).clamp(-1.0, 1.0).acos();
-    let a2 = (-u).dot(&f2.normal).clamp(-1.0, 1.0).acos();
+    let (a1, a2) = contact_angles(
+        (f1.point.coords.as_slice(), f1.normal.as_slice()),
+        (f2.point.coords.as_slice(), f2.normal.as_slice()),
+    )?;
     Ok(nguyen(a1, a2, mu))
 }
 

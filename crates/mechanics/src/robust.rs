@@ -215,6 +215,35 @@ fn trial_closure<const D: usize>(set: &WrenchSet<D>, with_epsilon: bool) -> Opti
     }
 }
 
+/// The Monte Carlo loop both dimensions share: each trial draws its friction (about `mu`) and
+/// then, through `draw`, its perturbed contacts, and counts when their `wrenches` close. A trial
+/// the solvers reject (a tilt cannot make a normal zero) counts as no closure.
+fn trials<C, const D: usize>(
+    robust: &RobustParams,
+    mu: f64,
+    contacts: usize,
+    mut draw: impl FnMut(&mut Rng, &mut Vec<C>),
+    wrenches: impl Fn(&[C], f64) -> Result<WrenchSet<D>, MechanicsError>,
+) -> RobustReport {
+    let mut rng = Rng::new(robust.seed);
+    let mut closed = 0;
+    let mut eps_sum = 0.0;
+    let mut trial = Vec::with_capacity(contacts);
+    for _ in 0..robust.samples {
+        let mu = mu * (1.0 + robust.friction_spread * (2.0 * rng.uniform() - 1.0));
+        trial.clear();
+        draw(&mut rng, &mut trial);
+        let Ok(set) = wrenches(&trial, mu) else {
+            continue;
+        };
+        if let Some(e) = trial_closure(&set, robust.with_epsilon) {
+            closed += 1;
+            eps_sum += e;
+        }
+    }
+    finish(robust, closed, eps_sum)
+}
+
 fn finish(robust: &RobustParams, closed: usize, eps_sum: f64) -> RobustReport {
     let n = robust.samples;
     RobustReport {
@@ -245,13 +274,7 @@ pub fn robust_quality(
         .enumerate()
         .map(|(i, c)| contact_frame(i, c))
         .collect::<Result<Vec<_>, _>>()?;
-    let mut rng = Rng::new(robust.seed);
-    let mut closed = 0;
-    let mut eps_sum = 0.0;
-    let mut trial = Vec::with_capacity(contacts.len());
-    for _ in 0..robust.samples {
-        let mu = params.mu * (1.0 + robust.friction_spread * (2.0 * rng.uniform() - 1.0));
-        trial.clear();
+    let draw = |rng: &mut Rng, trial: &mut Vec<Contact>| {
         for f in &frames {
             let dp = Vector3::new(rng.gaussian(), rng.gaussian(), rng.gaussian())
                 * robust.position_sigma;
@@ -263,20 +286,15 @@ pub fn robust_quality(
                 tangent: Some(turn * f.t1),
             });
         }
+    };
+    let wrenches = |trial: &[Contact], mu: f64| {
         let p = QualityParams {
             mu,
             ..params.clone()
         };
-        // A trial the solvers reject (a tilt cannot make a normal zero) counts as no closure.
-        let Ok(set) = primitive_wrenches(&trial, &p) else {
-            continue;
-        };
-        if let Some(e) = trial_closure(&set, robust.with_epsilon) {
-            closed += 1;
-            eps_sum += e;
-        }
-    }
-    Ok(finish(robust, closed, eps_sum))
+        primitive_wrenches(trial, &p)
+    };
+    Ok(trials(robust, params.mu, contacts.len(), draw, wrenches))
 }
 
 /// The robust quality of a planar grasp (see the module doc).
@@ -287,13 +305,7 @@ pub fn robust_quality_planar(
 ) -> Result<RobustReport, MechanicsError> {
     check(robust)?;
     planar_wrenches(contacts, params)?;
-    let mut rng = Rng::new(robust.seed);
-    let mut closed = 0;
-    let mut eps_sum = 0.0;
-    let mut trial = Vec::with_capacity(contacts.len());
-    for _ in 0..robust.samples {
-        let mu = params.mu * (1.0 + robust.friction_spread * (2.0 * rng.uniform() - 1.0));
-        trial.clear();
+    let draw = |rng: &mut Rng, trial: &mut Vec<PlanarContact>| {
         for c in contacts {
             let dp = Vector2::new(rng.gaussian(), rng.gaussian()) * robust.position_sigma;
             let turn = Rotation2::new(rng.gaussian() * robust.orientation_sigma);
@@ -302,19 +314,15 @@ pub fn robust_quality_planar(
                 turn * c.normal,
             ));
         }
+    };
+    let wrenches = |trial: &[PlanarContact], mu: f64| {
         let p = PlanarQualityParams {
             mu,
             ..params.clone()
         };
-        let Ok(set) = planar_wrenches(&trial, &p) else {
-            continue;
-        };
-        if let Some(e) = trial_closure(&set, robust.with_epsilon) {
-            closed += 1;
-            eps_sum += e;
-        }
-    }
-    Ok(finish(robust, closed, eps_sum))
+        planar_wrenches(trial, &p)
+    };
+    Ok(trials(robust, params.mu, contacts.len(), draw, wrenches))
 }
 
 #[cfg(test)]

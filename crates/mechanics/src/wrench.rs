@@ -169,16 +169,27 @@ pub(crate) fn contact_edges(frame: &ContactFrame, params: &QualityParams) -> Con
     }
 }
 
-/// Checks the grasp-wide parameters shared by both dimensions.
-pub(crate) fn check_params(params: &QualityParams) -> Result<(), MechanicsError> {
-    super::error::non_negative("mu", params.mu)?;
-    super::error::positive("torque_scale", params.torque_scale)?;
-    if !params.center.coords.iter().all(|v| v.is_finite()) {
+/// Checks what spatial and planar parameters share: friction, torque scale and the reference
+/// point.
+fn check_shared(mu: f64, torque_scale: f64, center: &[f64]) -> Result<(), MechanicsError> {
+    super::error::non_negative("mu", mu)?;
+    super::error::positive("torque_scale", torque_scale)?;
+    if !center.iter().all(|v| v.is_finite()) {
         return Err(MechanicsError::parameter(
             "center",
             "coordinates must be finite numbers",
         ));
     }
+    Ok(())
+}
+
+/// Checks the grasp-wide parameters shared by both dimensions.
+pub(crate) fn check_params(params: &QualityParams) -> Result<(), MechanicsError> {
+    check_shared(
+        params.mu,
+        params.torque_scale,
+        params.center.coords.as_slice(),
+    )?;
     if !(3..=MAX_EDGES).contains(&params.edges) {
         return Err(MechanicsError::parameter(
             "edges",
@@ -197,13 +208,21 @@ pub(crate) fn check_params(params: &QualityParams) -> Result<(), MechanicsError>
 
 /// The validated frames of a 3-D grasp.
 pub fn contact_frames(contacts: &[Contact]) -> Result<Vec<ContactFrame>, MechanicsError> {
+    frames_of(contacts, contact_frame)
+}
+
+/// Each contact's frame, numbered from 0 for the errors; a grasp needs at least one contact.
+fn frames_of<C, F>(
+    contacts: &[C],
+    frame: fn(usize, &C) -> Result<F, MechanicsError>,
+) -> Result<Vec<F>, MechanicsError> {
     if contacts.is_empty() {
         return Err(MechanicsError::NoContacts);
     }
     contacts
         .iter()
         .enumerate()
-        .map(|(i, c)| contact_frame(i, c))
+        .map(|(i, c)| frame(i, c))
         .collect()
 }
 
@@ -244,26 +263,16 @@ pub(crate) fn wrenches_from_frames(
 
 /// The validated frames of a planar grasp.
 pub fn planar_frames(contacts: &[PlanarContact]) -> Result<Vec<PlanarFrame>, MechanicsError> {
-    if contacts.is_empty() {
-        return Err(MechanicsError::NoContacts);
-    }
-    contacts
-        .iter()
-        .enumerate()
-        .map(|(i, c)| planar_frame(i, c))
-        .collect()
+    frames_of(contacts, planar_frame)
 }
 
 /// Checks planar parameters.
 pub(crate) fn check_planar_params(params: &PlanarQualityParams) -> Result<(), MechanicsError> {
-    super::error::non_negative("mu", params.mu)?;
-    super::error::positive("torque_scale", params.torque_scale)?;
-    if !params.center.coords.iter().all(|v| v.is_finite()) {
-        return Err(MechanicsError::parameter(
-            "center",
-            "coordinates must be finite numbers",
-        ));
-    }
+    check_shared(
+        params.mu,
+        params.torque_scale,
+        params.center.coords.as_slice(),
+    )?;
     if params.model == ContactModel::Soft {
         return Err(MechanicsError::parameter(
             "contact",
