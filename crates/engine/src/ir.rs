@@ -7,6 +7,7 @@ use std::collections::BTreeSet;
 use std::fmt;
 use std::sync::Arc;
 
+use dsl::ast::BinaryOp;
 use taxonomy::{NodeId, Taxonomies};
 
 use super::builtins::Builtin;
@@ -77,15 +78,17 @@ pub(crate) enum CmpOp {
 }
 
 impl CmpOp {
+    /// The operator as the language writes it (the grammar's own table: `BinaryOp::symbol`).
     pub(crate) fn symbol(self) -> &'static str {
-        match self {
-            CmpOp::Eq => "==",
-            CmpOp::Ne => "!=",
-            CmpOp::Lt => "<",
-            CmpOp::Le => "<=",
-            CmpOp::Gt => ">",
-            CmpOp::Ge => ">=",
-        }
+        let op = match self {
+            CmpOp::Eq => BinaryOp::Eq,
+            CmpOp::Ne => BinaryOp::Ne,
+            CmpOp::Lt => BinaryOp::Lt,
+            CmpOp::Le => BinaryOp::Le,
+            CmpOp::Gt => BinaryOp::Gt,
+            CmpOp::Ge => BinaryOp::Ge,
+        };
+        op.symbol()
     }
 }
 
