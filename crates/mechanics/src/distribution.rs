@@ -56,6 +56,13 @@ pub struct ExternalWrench {
 }
 
 impl ExternalWrench {
+    /// The wrench the contacts must supply to balance this one: its negation, force then
+    /// torque.
+    fn balancing(&self) -> [f64; 6] {
+        let (f, t) = (self.force, self.torque);
+        [-f.x, -f.y, -f.z, -t.x, -t.y, -t.z]
+    }
+
     /// The weight of a mass `m` (kg) at the centre, gravity along `-z`.
     pub fn weight(mass: f64) -> ExternalWrench {
         ExternalWrench {
@@ -398,15 +405,7 @@ pub fn optimal_distribution(problem: &DistributionProblem) -> Result<Distributio
         }
         k += p.unknowns();
     }
-    let e = &problem.external;
-    b.extend([
-        -e.force.x,
-        -e.force.y,
-        -e.force.z,
-        -e.torque.x,
-        -e.torque.y,
-        -e.torque.z,
-    ]);
+    b.extend(problem.external.balancing());
     let mut cones = vec![SupportedConeT::ZeroConeT(6)];
     let mut row = 6;
     // Non-negative block: frictionless f_n >= 0, f_n <= max, f_n <= t.
@@ -570,15 +569,7 @@ fn kumar_waldron(
             }
         }
     }
-    let e = &problem.external;
-    let rhs = DVector::from_column_slice(&[
-        -e.force.x,
-        -e.force.y,
-        -e.force.z,
-        -e.torque.x,
-        -e.torque.y,
-        -e.torque.z,
-    ]);
+    let rhs = DVector::from_column_slice(&problem.external.balancing());
     let scale = g.amax().max(rhs.amax()).max(1e-300);
     let svd = g.clone().svd(true, true);
     let Ok(x_eq) = svd.solve(&rhs, 1e-12 * scale) else {
