@@ -87,21 +87,27 @@ fn obj_non_finite(bytes: &[u8]) -> Option<MeshError> {
         if words.next() != Some("v") {
             continue;
         }
-        let c: Vec<f64> = words
-            .take(3)
-            .filter_map(|w| w.parse::<f64>().ok())
-            .collect();
-        if c.len() == 3 && c.iter().any(|x| !x.is_finite()) {
-            return Some(MeshError::NonFinite {
-                vertex: index,
-                x: c[0],
-                y: c[1],
-                z: c[2],
-            });
+        if let Some(e) = non_finite_in(index, words) {
+            return Some(e);
         }
         index += 1;
     }
     None
+}
+
+/// The error for `v` line `index` (from 0) whose words after `v` are `words`, when its first
+/// three words are numbers and one of them is not finite.
+fn non_finite_in<'a>(index: usize, words: impl Iterator<Item = &'a str>) -> Option<MeshError> {
+    let c: Vec<f64> = words
+        .take(3)
+        .filter_map(|w| w.parse::<f64>().ok())
+        .collect();
+    (c.len() == 3 && c.iter().any(|x| !x.is_finite())).then(|| MeshError::NonFinite {
+        vertex: index,
+        x: c[0],
+        y: c[1],
+        z: c[2],
+    })
 }
 
 /// False when the line's first word is certainly not `v`, judged on its bytes: after ASCII
@@ -206,14 +212,8 @@ mod tests {
             if words.next() != Some("v") {
                 continue;
             }
-            let c: Vec<f64> = words.take(3).filter_map(|w| w.parse().ok()).collect();
-            if c.len() == 3 && c.iter().any(|x| !x.is_finite()) {
-                return Some(MeshError::NonFinite {
-                    vertex: index,
-                    x: c[0],
-                    y: c[1],
-                    z: c[2],
-                });
+            if let Some(e) = non_finite_in(index, words) {
+                return Some(e);
             }
             index += 1;
         }

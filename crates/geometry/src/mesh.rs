@@ -161,41 +161,53 @@ impl Mesh {
             winding_flipped: winding.flipped,
             inverted_bodies_flipped: winding.inverted,
         };
-        let mut warnings = Vec::new();
-        if degenerate > 0 {
-            warnings.push(GeometryWarning::DegenerateTrianglesDropped { count: degenerate });
-        }
-        if duplicates > 0 {
-            warnings.push(GeometryWarning::DuplicateTrianglesDropped { count: duplicates });
-        }
-        if topo.open_edges > 0 {
-            warnings.push(GeometryWarning::OpenEdges {
-                count: topo.open_edges,
-            });
-        }
-        if topo.non_manifold_edges > 0 {
-            warnings.push(GeometryWarning::NonManifoldEdges {
-                count: topo.non_manifold_edges,
-            });
-        }
-        if bodies > 1 {
-            warnings.push(GeometryWarning::MultipleBodies { bodies });
-        }
-        if winding.flipped > 0 {
-            warnings.push(GeometryWarning::WindingFixed {
-                flipped: winding.flipped,
-            });
-        }
-        if winding.unfixable_patches > 0 {
-            warnings.push(GeometryWarning::WindingNotFixable {
-                patches: winding.unfixable_patches,
-            });
-        }
-        if winding.inverted > 0 {
-            warnings.push(GeometryWarning::InvertedBodiesFixed {
-                patches: winding.inverted,
-            });
-        }
+        // Each repair or finding that happened, in this order.
+        let found = [
+            (
+                degenerate > 0,
+                GeometryWarning::DegenerateTrianglesDropped { count: degenerate },
+            ),
+            (
+                duplicates > 0,
+                GeometryWarning::DuplicateTrianglesDropped { count: duplicates },
+            ),
+            (
+                topo.open_edges > 0,
+                GeometryWarning::OpenEdges {
+                    count: topo.open_edges,
+                },
+            ),
+            (
+                topo.non_manifold_edges > 0,
+                GeometryWarning::NonManifoldEdges {
+                    count: topo.non_manifold_edges,
+                },
+            ),
+            (bodies > 1, GeometryWarning::MultipleBodies { bodies }),
+            (
+                winding.flipped > 0,
+                GeometryWarning::WindingFixed {
+                    flipped: winding.flipped,
+                },
+            ),
+            (
+                winding.unfixable_patches > 0,
+                GeometryWarning::WindingNotFixable {
+                    patches: winding.unfixable_patches,
+                },
+            ),
+            (
+                winding.inverted > 0,
+                GeometryWarning::InvertedBodiesFixed {
+                    patches: winding.inverted,
+                },
+            ),
+        ];
+        let warnings = found
+            .into_iter()
+            .filter(|(happened, _)| *happened)
+            .map(|(_, w)| w)
+            .collect();
         Ok(Mesh {
             vertices,
             triangles,
