@@ -26,7 +26,9 @@ pub struct AntipodalParams {
     pub samples: usize,
     /// Friction cone half-angle atan(mu) (rad).
     pub cone_half_angle: f64,
+    /// The least width the jaw closes to (m).
     pub min_width: f64,
+    /// The widest the jaw opens (m).
     pub max_width: f64,
     /// Pairs closer than this to a kept pair are duplicates (m).
     pub min_distance: f64,
@@ -35,10 +37,13 @@ pub struct AntipodalParams {
 /// Two contacts a parallel jaw can squeeze along the line joining them.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct AntipodalPair {
+    /// The first contact (model frame).
     pub p1: Point3<f64>,
     /// Outward unit normal at p1.
     pub n1: Vector3<f64>,
+    /// The second contact, where the ray from p1 along -n1 leaves the object.
     pub p2: Point3<f64>,
+    /// Outward unit normal at p2.
     pub n2: Vector3<f64>,
     /// |p2 - p1| (m).
     pub width: f64,
@@ -46,6 +51,7 @@ pub struct AntipodalPair {
     pub closing: Vector3<f64>,
     /// Angles between the closing line and the inward normals at p1 and p2 (rad).
     pub angle1: f64,
+    /// The angle at p2 (rad), as `angle1` at p1.
     pub angle2: f64,
 }
 

@@ -29,7 +29,9 @@ const COLLINEAR_SINE: f64 = 1e-6;
 pub struct Facet {
     /// Unit outward normal (area-weighted mean of its triangles).
     pub normal: Vector3<f64>,
+    /// The facet's area (m^2).
     pub area: f64,
+    /// The facet's centroid.
     pub centroid: Point3<f64>,
     /// Boundary loops: the outer one first (counter-clockwise about `normal`), then holes.
     pub loops: Vec<Vec<Point3<f64>>>,
@@ -48,6 +50,7 @@ pub struct FacetParams {
     /// and whose corners lie within `plane_tolerance` (m) of its plane joins it too. Off when
     /// `plane_tolerance` is 0.
     pub noise_angle: f64,
+    /// The scan rule's distance from the plane (m); 0 turns the rule off.
     pub plane_tolerance: f64,
     /// Facets smaller than this (m^2) are left out; their boundaries are not traced.
     pub min_area: f64,

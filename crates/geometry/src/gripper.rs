@@ -30,9 +30,11 @@ pub struct ParallelJaw {
     pub finger_thickness: f64,
     /// Pad size across (y) and along the approach (z); used for margins.
     pub pad_width: f64,
+    /// The pad's length along the approach (m).
     pub pad_length: f64,
     /// Palm box: along x (at least spanning both fingers), y, z.
     pub palm: [f64; 3],
+    /// The widest the jaw opens (m).
     pub max_opening: f64,
 }
 
@@ -111,9 +113,13 @@ impl ParallelJaw {
 /// A grip pose: grip point g, approach direction v_a, closing direction v_o, opening width.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct GripPose {
+    /// The gripper frame's origin g, the pads' centre (model frame).
     pub point: Point3<f64>,
+    /// The approach direction v_a (unit): the gripper frame's z.
     pub approach: Vector3<f64>,
+    /// The closing direction v_o (unit): the gripper frame's x.
     pub closing: Vector3<f64>,
+    /// The opening between the pads (m).
     pub opening: f64,
 }
 
@@ -148,14 +154,18 @@ pub enum GripperPart {
     FingerA,
     /// The finger on the +v_o side.
     FingerB,
+    /// The palm (the hand's housing) behind the fingers.
     Palm,
 }
 
 /// A box placed in the object's frame.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PlacedBox {
+    /// Which part of the gripper the box is.
     pub part: GripperPart,
+    /// The box's pose (object frame).
     pub pose: Isometry3<f64>,
+    /// Its half extents along its own axes (m).
     pub half_extents: Vector3<f64>,
 }
 
@@ -168,6 +178,7 @@ impl PlacedBox {
 /// A gripper part that overlaps the object.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Interference {
+    /// The part that overlaps.
     pub part: GripperPart,
     /// Penetration depth (m), 0 when only touching.
     pub depth: f64,

@@ -13,9 +13,11 @@ use super::mesh::Mesh;
 /// One surface sample.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SurfaceSample {
+    /// The sample's position on the surface.
     pub point: Point3<f64>,
     /// Outward unit normal of the triangle sampled.
     pub normal: Vector3<f64>,
+    /// The triangle it lies on.
     pub triangle: usize,
 }
 

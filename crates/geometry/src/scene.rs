@@ -20,14 +20,24 @@ const OBJECT_END_TOLERANCE: f64 = 1e-6;
 /// An obstacle's shape.
 #[derive(Debug, Clone, PartialEq)]
 pub enum ObstacleShape {
-    Box { size: [f64; 3] },
-    Mesh { triangles: usize },
+    /// A box of these edge lengths (m).
+    Box {
+        /// Edge lengths along the obstacle's own axes (m).
+        size: [f64; 3],
+    },
+    /// A triangle mesh.
+    Mesh {
+        /// How many triangles it has.
+        triangles: usize,
+    },
 }
 
 /// A named obstacle placed in the scene (world frame).
 #[derive(Debug, Clone)]
 pub struct Obstacle {
+    /// The obstacle's name, for the plan's text.
     pub name: String,
+    /// Its pose in the world.
     pub pose: Isometry3<f64>,
     kind: ObstacleShape,
     shape: SharedShape,
@@ -91,7 +101,9 @@ impl Obstacle {
 /// below) and obstacles.
 #[derive(Debug, Clone, Default)]
 pub struct Scene {
+    /// The support plane's height in the world (m), if there is one.
     pub support_height: Option<f64>,
+    /// The obstacles around the object.
     pub obstacles: Vec<Obstacle>,
 }
 
@@ -99,8 +111,16 @@ pub struct Scene {
 #[derive(Debug, Clone, PartialEq, serde::Serialize)]
 #[serde(tag = "kind", rename_all = "snake_case")]
 pub enum SweepTarget {
+    /// The support plane.
     Support,
-    Obstacle { index: usize, name: String },
+    /// An obstacle of the scene.
+    Obstacle {
+        /// Its position in the scene's list.
+        index: usize,
+        /// Its name.
+        name: String,
+    },
+    /// The object itself, met before the grip pose.
     Object,
 }
 
@@ -112,8 +132,11 @@ pub enum SweepOutcome {
     Clear,
     /// The first contact: which part hit what, after travelling `distance` (m) of the standoff.
     Hit {
+        /// What was hit.
         target: SweepTarget,
+        /// The gripper's part that hit it.
         part: GripperPart,
+        /// How far the gripper had travelled from the standoff (m).
         distance: f64,
     },
 }

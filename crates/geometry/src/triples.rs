@@ -18,23 +18,29 @@ use super::model::ObjectModel;
 /// A point contact: position and inward unit normal (into the object).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct SurfaceContact {
+    /// Where the fingertip touches (model frame).
     pub point: Point3<f64>,
+    /// The surface's inward unit normal there.
     pub inward_normal: Vector3<f64>,
 }
 
 /// Three contacts around one axis.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct ContactTriple {
+    /// The three contacts.
     pub contacts: [SurfaceContact; 3],
     /// The principal axis the triple surrounds (0 = longest).
     pub axis_index: usize,
+    /// Their centroid, where the hand is centred.
     pub centre: Point3<f64>,
 }
 
 /// How many triples to synthesise.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct TripleParams {
+    /// Heights of the cross-sections tried along each axis.
     pub levels: usize,
+    /// Rotations of the three-finger star tried in each section.
     pub rotations: usize,
     /// Largest angle between a contact's inward normal and the inward ray (rad).
     pub max_incidence: f64,
