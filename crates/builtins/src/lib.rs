@@ -6,6 +6,8 @@
 //! extension, which `Problem::infer` sets to the [`Problem`]; called without a problem (or for
 //! an object given by facts only) they answer "not known", so the rule does not match.
 
+#![warn(missing_docs)]
+
 use std::sync::OnceLock;
 
 use dsl::types::{BuiltinSig, ParamSig, Ty};

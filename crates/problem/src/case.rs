@@ -19,20 +19,28 @@ use super::{LoadOptions, Problem};
 pub struct Check {
     /// The expectation as written (canonical).
     pub expect: String,
+    /// Where the expectation is written.
     pub location: Location,
+    /// Whether the inference met it.
     pub passed: bool,
+    /// What was expected, in words.
     pub expected: String,
+    /// What the inference gave, in words.
     pub actual: String,
 }
 
 /// The result of one case.
 #[derive(Clone, Debug, Serialize)]
 pub struct CaseOutcome {
+    /// The case's name.
     pub name: String,
+    /// Where the case block starts.
     pub location: Location,
+    /// Each expectation with its verdict, in the order written.
     pub checks: Vec<Check>,
     /// The case could not run (bad problem, firing limit).
     pub error: Option<String>,
+    /// The inference the checks were made against (absent when the case could not run).
     #[serde(skip)]
     pub inference: Option<Inference>,
 }
@@ -93,9 +101,13 @@ fn belief_text(v: f64) -> String {
 /// and the load and run options.
 #[derive(Clone, Copy)]
 pub struct CaseEnv<'a> {
+    /// The rules, taxonomies and library the cases run against.
     pub kb: &'a KnowledgeBase,
+    /// The builtins `expect fact` expressions may call.
     pub registry: &'a Registry,
+    /// How each case's problem is loaded (`--hand`).
     pub load: &'a LoadOptions,
+    /// How inference runs (firing limit).
     pub run: &'a RunOptions,
 }
 
@@ -323,7 +335,9 @@ pub enum CaseFileError {
 /// One `.case` file, read.
 #[derive(Clone, Debug)]
 pub struct CaseFile {
+    /// The file as found.
     pub path: std::path::PathBuf,
+    /// Its text.
     pub text: String,
 }
 
@@ -355,6 +369,7 @@ impl CaseFile {
 /// The cases of one file, and the items that did not parse.
 #[derive(Debug)]
 pub struct CaseFileReport {
+    /// Each case that parsed, in the order written.
     pub cases: Vec<CaseOutcome>,
     /// Each error of parsing or checking, rendered like a compiler's diagnostic (a case with
     /// an error in it does not run).

@@ -26,16 +26,23 @@ pub enum ProblemError {
     /// The object's geometry could not be built.
     #[error("{location}: {source}")]
     Geometry {
+        /// The problem file.
         file: String,
+        /// The object block whose shape or mesh failed.
         span: Span,
+        /// Where that block starts.
         location: Location,
+        /// What the geometry said.
         source: Box<GeometryError>,
     },
     /// `--hand` names no library hand.
     #[error("unknown hand `{name}`{hint} (the library has: {known})")]
     UnknownHand {
+        /// The name given.
         name: String,
+        /// " (did you mean `X`?)" when a library hand is close, else empty.
         hint: String,
+        /// The library's hands, comma-separated.
         known: String,
     },
 }

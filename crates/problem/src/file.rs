@@ -16,8 +16,11 @@ use super::{LoadOptions, Problem, ProblemError, base_dir_of};
 /// Why a problem file did not load: diagnostics into `sources`, or a message.
 #[derive(Debug)]
 pub struct LoadFailure {
+    /// The checker's and the loader's diagnostics, sorted.
     pub diagnostics: Vec<Diagnostic>,
+    /// The files the diagnostics point into.
     pub sources: SourceMap,
+    /// A failure that is not about the text (a folder given, an unreadable file).
     pub message: Option<String>,
 }
 
@@ -52,8 +55,11 @@ impl std::fmt::Display for LoadFailure {
 /// A loaded problem with the warnings its file raised.
 #[derive(Debug)]
 pub struct Loaded {
+    /// The problem, ready for inference.
     pub problem: Problem,
+    /// The checker's warnings about the file.
     pub warnings: Vec<Diagnostic>,
+    /// The files the warnings point into.
     pub sources: SourceMap,
 }
 

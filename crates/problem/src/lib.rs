@@ -17,6 +17,8 @@
 //! - Planner: `planner.safety_factor` defaults to 2.
 //! - The library's materials are `material` entities.
 
+#![warn(missing_docs)]
+
 mod case;
 mod context;
 mod error;
@@ -63,8 +65,11 @@ pub struct LoadOptions {
 /// One obstacle of the scene (metres, in the problem's frame).
 #[derive(Clone, Debug, PartialEq, serde::Serialize)]
 pub struct ObstacleSpec {
+    /// The name the scene gives it.
     pub name: String,
+    /// Side lengths along x, y, z (m).
     pub size: [f64; 3],
+    /// The box's centre (m).
     pub position: [f64; 3],
 }
 
@@ -79,6 +84,7 @@ pub struct Problem {
     pub input: Input,
     /// The object's model, when it is a primitive or a mesh.
     pub model: Option<ObjectModel>,
+    /// The scene's obstacles, in the order written.
     pub obstacles: Vec<ObstacleSpec>,
     /// Height of the support plane (m).
     pub support_height: f64,
