@@ -258,3 +258,27 @@ fn a_folder_of_links_is_a_knowledge_base() {
     let _ = std::fs::remove_dir_all(&dir);
     let _ = std::fs::remove_dir_all(&outside);
 }
+
+#[test]
+fn build_findings_are_coded_diagnostics_in_their_files() {
+    // A friction pair already in another table: the build keeps the first and warns (W0900),
+    // rendered through codespan like the checker's findings, pointing into the file.
+    let mut files = prehensile::kb::sources_in_dir(&mini()).expect("the mini knowledge base");
+    files.push((
+        "rules/again.facts".to_string(),
+        "friction again \"A pair given twice\" {\n  metal, metal: 0.3\n}\n".to_string(),
+    ));
+    let kb = KnowledgeBase::from_sources(files, &registry())
+        .unwrap_or_else(|e| panic!("{}", e.render()));
+    let (diags, sources) = kb.diagnostics();
+    let text = prehensile::dsl::diagnostic::render_plain(diags, sources);
+    assert!(
+        text.contains("warning[W0900]: friction pair metal, metal is already in table `test`"),
+        "{text}"
+    );
+    assert!(text.contains("--> rules/again.facts:2:3"), "{text}");
+    assert_eq!(
+        kb.friction().lookup("metal", "metal").map(|e| e.mu),
+        Some(0.2)
+    );
+}
