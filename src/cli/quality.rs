@@ -58,6 +58,9 @@ EXAMPLE:
   echo '{\"contacts\": [{\"point\": [1,0], \"normal\": [-1,0]}, {\"point\": [-1,0], \"normal\": [1,0]}]}' \\
     | prehensile quality";
 
+/// The flag every Monte Carlo option needs.
+const ROBUST: &str = "robust";
+
 #[derive(Args, Debug)]
 #[command(after_long_help = FORMAT)]
 pub struct QualityArgs {
@@ -67,33 +70,23 @@ pub struct QualityArgs {
     #[arg(long)]
     pub robust: bool,
     /// Monte Carlo trials of --robust
-    #[arg(long, default_value_t = 200, value_name = "N", requires = "robust")]
+    #[arg(long, default_value_t = 200, value_name = "N", requires = ROBUST)]
     pub samples: usize,
     /// Standard deviation of each coordinate of a contact's position error, in the units of
     /// the points
-    #[arg(
-        long,
-        default_value_t = 0.002,
-        value_name = "LENGTH",
-        requires = "robust"
-    )]
+    #[arg(long, default_value_t = 0.002, value_name = "LENGTH", requires = ROBUST)]
     pub position_sigma: f64,
     /// Standard deviation of a normal's tilt about each tangent axis, in degrees
-    #[arg(long, default_value_t = 3.0, value_name = "DEG", requires = "robust")]
+    #[arg(long, default_value_t = 3.0, value_name = "DEG", requires = ROBUST)]
     pub orientation_sigma: f64,
     /// Half-width of the uniform friction noise, relative to mu (0.2: mu +- 20 %)
-    #[arg(
-        long,
-        default_value_t = 0.2,
-        value_name = "FRACTION",
-        requires = "robust"
-    )]
+    #[arg(long, default_value_t = 0.2, value_name = "FRACTION", requires = ROBUST)]
     pub friction_spread: f64,
     /// Also the mean eps_L1 over the trials (Dex-Net's robust epsilon; slower)
-    #[arg(long, requires = "robust")]
+    #[arg(long, requires = ROBUST)]
     pub robust_epsilon: bool,
     /// Seed of the noise
-    #[arg(long, default_value_t = SEED, requires = "robust")]
+    #[arg(long, default_value_t = SEED, requires = ROBUST)]
     pub seed: u64,
 }
 
