@@ -14,6 +14,8 @@
 //! # }
 //! ```
 
+#![warn(missing_docs)]
+
 mod build;
 pub mod format;
 pub mod html;
@@ -30,7 +32,9 @@ pub use model::Report;
 /// A report's format.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum ReportFormat {
+    /// Markdown (`.md`, `.markdown`).
     Markdown,
+    /// HTML (`.html`, `.htm`, `.xhtml`).
     Html,
 }
 
@@ -50,11 +54,18 @@ impl ReportFormat {
 #[derive(Debug, thiserror::Error)]
 pub enum ReportError {
     #[error("{}: cannot tell the report's format from the extension: use .md or .html", path.display())]
-    UnknownFormat { path: PathBuf },
+    /// The extension names no format.
+    UnknownFormat {
+        /// The path given.
+        path: PathBuf,
+    },
+    /// The file could not be written.
     #[error("cannot write {}: {source}", path.display())]
     Io {
+        /// The file.
         path: PathBuf,
         #[source]
+        /// What the system said.
         source: std::io::Error,
     },
 }

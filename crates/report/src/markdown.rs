@@ -26,13 +26,16 @@ pub struct MarkdownOptions {
 pub struct Figure {
     /// The file name, relative to the Markdown file.
     pub file_name: String,
+    /// The SVG text.
     pub svg: String,
 }
 
 /// The Markdown text and the diagrams it links.
 #[derive(Clone, Debug)]
 pub struct Markdown {
+    /// The Markdown text.
     pub text: String,
+    /// The figures it links to, to be written beside it.
     pub figures: Vec<Figure>,
 }
 
