@@ -1,5 +1,7 @@
-//! Step 1 of the seed's strategy for two opposed contacts: pairs of contacts (1.1), a finite set
-//! of approach directions for each (1.2) and the grip point closest to the centre of mass (1.3).
+//! Step 1 of the gripping-position strategy (Bhola Thapa, "Automatic Grasping Techniques Used in
+//! Robot or Automatic Machine to Grasp Intricate Solid Object") for two opposed contacts: pairs of
+//! contacts (1.1), a finite set of approach directions for each (1.2) and the grip point closest
+//! to the centre of mass (1.3).
 //!
 //! - Face pairs: planar facets large enough to carry a pad
 //!   ([`geometry::gripper_face_pairs`]: at least a tenth of the pad, the 160 largest, a
@@ -16,8 +18,9 @@ use nalgebra::{Point3, Vector3};
 
 use geometry::pairs::clip_to_rect;
 use geometry::{
-    AntipodalParams, FacePair, FacePairParams, Facet, ObjectModel, PairCensus, Primitive,
-    ShapeClass, antipodal_pairs, approach_directions, gripper_face_pairs, min_pad_facet_area,
+    AntipodalPair, AntipodalParams, FacePair, FacePairParams, Facet, ObjectModel, PairCensus,
+    Primitive, ShapeClass, antipodal_pairs, antipodal_through, approach_directions,
+    gripper_face_pairs, min_pad_facet_area,
 };
 
 use super::PlanError;
@@ -38,11 +41,13 @@ pub const PAD_INDENTATION: f64 = 0.0005;
 /// A pair of opposed contacts.
 #[derive(Clone, Debug)]
 pub struct PairCandidate {
+    /// Where the pair came from: a face pair or the antipodal sampler.
     pub source: Source,
     /// Index into [`PairSet::faces`] for a face pair.
     pub face: Option<usize>,
     /// v_o, unit, from contact a to contact b.
     pub closing: Vector3<f64>,
+    /// Distance between the two contacts (m): the jaw's opening at the grip.
     pub width: f64,
     /// Angle between the two contact planes (rad).
     pub psi: f64,
@@ -56,8 +61,9 @@ pub struct PairCandidate {
     pub pad_centre: Point3<f64>,
     /// The pad keeps its margin inside the faces' overlap (face pairs; true for antipodal).
     pub margin_met: bool,
-    /// Contacts a and b (model frame) and their inward unit normals.
+    /// Contacts a and b (model frame).
     pub contacts: [Point3<f64>; 2],
+    /// The contacts' inward unit normals.
     pub normals: [Vector3<f64>; 2],
     /// For curved contacts, the patch radius a soft pad makes (m).
     pub curved_patch: Option<f64>,
@@ -65,22 +71,33 @@ pub struct PairCandidate {
 
 /// Every pair candidate and what the search saw.
 pub struct PairSet {
+    /// The candidates: face pairs first, then antipodal pairs.
     pub pairs: Vec<PairCandidate>,
+    /// The face pairs kept (at most [`MAX_FACE_PAIRS`]); [`PairCandidate::face`] indexes them.
     pub faces: Vec<FacePair>,
+    /// The object's facets, which the face pairs index.
     pub facets: Vec<Facet>,
+    /// What the face-pair search saw: facets, facing pairs, rejections by reason.
     pub census: PairCensus,
+    /// Face pairs found, before the cut to [`MAX_FACE_PAIRS`].
     pub face_pair_count: usize,
+    /// Antipodal pairs found, before the cut to [`MAX_ANTIPODAL`].
     pub antipodal_count: usize,
+    /// The least facet area that can carry a pad (m^2), for the text's explanations.
     pub min_facet_area: f64,
+    /// Whether the antipodal sampler ran (it is skipped on a box with face pairs unless asked).
+    pub antipodal_run: bool,
 }
 
-/// Searches face pairs and antipodal pairs for a two-contact grip with the strategy's reach.
+/// Searches face pairs and antipodal pairs for a two-contact grip with the strategy's reach;
+/// `always_antipodal` samples antipodal pairs even on a part classed as a box.
 pub fn pairs(
     model: &ObjectModel,
     strategy: &Strategy,
     mu: f64,
     world: &impl Fn(&Point3<f64>) -> [f64; 3],
     tally: &mut Tally,
+    always_antipodal: bool,
 ) -> Result<PairSet, PlanError> {
     let com = model.mass_properties().centre_of_mass;
     let params = FacePairParams {
@@ -188,7 +205,8 @@ pub fn pairs(
         }
     };
     let mut antipodal_count = 0;
-    if !boxy {
+    let antipodal_run = always_antipodal || !boxy;
+    if antipodal_run {
         let ap = AntipodalParams {
             samples: ANTIPODAL_SAMPLES,
             cone_half_angle: mu.max(0.0).atan().min(1.5),
@@ -198,13 +216,30 @@ pub fn pairs(
         };
         let mut found = antipodal_pairs(model, &ap)?;
         antipodal_count = found.len();
+        let level = levelled(model, &found, &ap);
+        found.extend(level);
         // The nearest the centre of mass first; the sort is stable, so ties keep sample order.
         found.sort_by(|a, b| {
             (a.centre() - com)
                 .norm()
                 .total_cmp(&(b.centre() - com).norm())
         });
-        for a in found.into_iter().take(MAX_ANTIPODAL) {
+        let mut kept: Vec<AntipodalPair> = Vec::new();
+        for a in found {
+            if kept.len() >= MAX_ANTIPODAL {
+                break;
+            }
+            // A levelled line may land on a pair already kept.
+            let near = |k: &AntipodalPair| {
+                let same = (k.p1 - a.p1).norm().max((k.p2 - a.p2).norm());
+                let swapped = (k.p1 - a.p2).norm().max((k.p2 - a.p1).norm());
+                same.min(swapped) < 1e-6
+            };
+            if !kept.iter().any(near) {
+                kept.push(a);
+            }
+        }
+        for a in kept {
             let radius = 0.5 * a.width;
             out.push(PairCandidate {
                 source: Source::Antipodal,
@@ -228,8 +263,44 @@ pub fn pairs(
         census: search.census,
         face_pair_count,
         antipodal_count,
+        antipodal_run,
         min_facet_area: min_area,
     })
+}
+
+/// For each sampled pair whose jaw line tilts, the horizontal line through its centre, kept
+/// when both contacts it meets lie inside their friction cones and within the opening.
+///
+/// The sampler closes along a sample's own normal, so on a coarsely faceted round part (a low-
+/// polygon teapot) every line tilts with its facet, and a tilted line tilts the jaw into the
+/// support. Dex-Net's sampler (Mahler et al., "Dex-Net 2.0") draws the closing direction
+/// anywhere inside the friction cone; the horizontal one is the direction a jaw coming from
+/// above can use, with its fingertips low beside the part.
+fn levelled(
+    model: &ObjectModel,
+    found: &[AntipodalPair],
+    ap: &AntipodalParams,
+) -> Vec<AntipodalPair> {
+    let mut out = Vec::new();
+    for a in found {
+        if a.closing.z.abs() < 1e-3 {
+            continue;
+        }
+        let Some(u) = Vector3::new(a.closing.x, a.closing.y, 0.0).try_normalize(1e-6) else {
+            continue;
+        };
+        let Some(b) = antipodal_through(model, &a.centre(), &u) else {
+            continue;
+        };
+        if b.angle1 <= ap.cone_half_angle
+            && b.angle2 <= ap.cone_half_angle
+            && b.width >= ap.min_width
+            && b.width <= ap.max_width
+        {
+            out.push(b);
+        }
+    }
+    out
 }
 
 /// The approach directions of a pair (step 1.2), the first closest to straight down.
@@ -252,8 +323,9 @@ pub const MIN_PATCH_FRACTION: f64 = 0.1;
 pub struct Patch {
     /// Area (m^2).
     pub area: f64,
-    /// Extent along the approach (projected on the mid-plane) and across it (m).
+    /// Extent along the approach, projected on the mid-plane (m).
     pub extent_along: f64,
+    /// Extent across the approach, in the mid-plane (m).
     pub extent_across: f64,
     /// Centroid, on the pair's mid-plane (model frame): where the squeeze acts.
     pub centroid: Point3<f64>,

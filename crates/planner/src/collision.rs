@@ -34,12 +34,14 @@ pub fn jaw(hand: &HandModel, strategy: &Strategy) -> ParallelJaw {
 /// scene, the model frame is the world frame.
 #[derive(Clone, Copy, Debug)]
 pub struct Placement {
+    /// The model frame's offset from the world (m): the object stands on the support.
     pub offset: Vector3<f64>,
     /// The support plane's height in the world, if there is a scene.
     pub support: Option<f64>,
 }
 
 impl Placement {
+    /// The placement of `model` in `problem`'s scene: its lowest point on the support plane.
     pub fn of(problem: &Problem, model: &ObjectModel) -> Placement {
         let has_scene = problem.fact("scene", "name").is_some();
         if !has_scene {
@@ -55,6 +57,7 @@ impl Placement {
         }
     }
 
+    /// The placement as an isometry (a translation), model frame to world.
     pub fn iso(&self) -> Isometry3<f64> {
         Isometry3::from_parts(
             Translation3::from(self.offset),
@@ -62,10 +65,12 @@ impl Placement {
         )
     }
 
+    /// A model-frame point in the world.
     pub fn point(&self, p: &Point3<f64>) -> Point3<f64> {
         p + self.offset
     }
 
+    /// A model-frame point in the world, as the plan's `[x, y, z]`.
     pub fn world(&self, p: &Point3<f64>) -> [f64; 3] {
         let w = self.point(p);
         [w.x, w.y, w.z]
@@ -96,7 +101,7 @@ pub fn scene(problem: &Problem, placement: &Placement) -> Result<Scene, PlanErro
 
 /// How far the grip point must move back along -v_a so that the palm clears the object: the
 /// fingers reach `finger_length - pad_length / 2` behind g, and the object must not extend
-/// further towards the palm within the palm's footprint (the seed's step 1.3: "for each
+/// further towards the palm within the palm's footprint (step 1.3 of Thapa's "Automatic Grasping Techniques": "for each
 /// feasible approach choose a grip g close to the centre of mass"). A millimetre of clearance
 /// is added.
 pub fn reach_shift(vertices: &[Point3<f64>], jaw: &ParallelJaw, pose: &GripPose) -> f64 {
@@ -123,7 +128,9 @@ pub fn reach_shift(vertices: &[Point3<f64>], jaw: &ParallelJaw, pose: &GripPose)
 /// Why the hand cannot stand at a grip pose.
 #[derive(Clone, Debug)]
 pub struct Blocked {
+    /// The rejection reason.
     pub reason: Reason,
+    /// What collides, and by how much, for the plan's text.
     pub detail: String,
     /// How deep the part cuts in (m).
     pub depth: f64,

@@ -1,7 +1,8 @@
 //! Step 2: the mechanics of a candidate grip. For two opposed pads: translational, rotational
 //! and twisting slip, the squeeze they need, force closure and Ferrari-Canny epsilon with soft
-//! fingers, Nguyen's cone test, the seed's graspability, the contact patch and the distance to
-//! the centre of mass. Every number comes from `mechanics`; this module only supplies inputs.
+//! fingers, Nguyen's cone test, the graspability of Bhola Thapa's "Automatic Grasping
+//! Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid Object", the contact
+//! patch and the distance to the centre of mass. Every number comes from `mechanics`; this module only supplies inputs.
 //!
 //! Inputs and conventions (also in docs/PLAN_JSON.md):
 //! - load: m (g + a) S with the task's acceleration a; a disturbance D is carried as an extra
@@ -34,9 +35,12 @@ use mechanics::slip::{
 };
 use mechanics::support_function::{ConvexHullSupport, SupportFunction};
 use mechanics::wrench::primitive_wrenches;
-use mechanics::{Contact, ContactModel, QualityParams, QualityReport, quality};
+use mechanics::{Contact, ContactModel, MechanicsError, QualityParams, QualityReport, quality};
 
-use mechanics::distribution::{DistributionProblem, ExternalWrench, ForceContact, Objective};
+use mechanics::distribution::{
+    DistributionProblem, DistributionStatus, ExternalWrench, ForceContact, Objective,
+    optimal_distribution,
+};
 use mechanics::robust::{RobustParams, RobustReport, robust_quality};
 use mechanics::stability::{GripForces, fearing_checks};
 use mechanics::volume::volume_l1;
@@ -46,6 +50,25 @@ use super::rank;
 use super::result::{Score, Stability, Weights};
 use super::settings::CONE_EDGES;
 
+/// Why a candidate grip could not be evaluated: the mechanics refused its inputs at one step
+/// (a degenerate contact, no friction). The planner counts such a candidate as degenerate and
+/// carries on with the others.
+#[derive(Debug, Clone, thiserror::Error)]
+#[error("{step}: {source}")]
+pub struct EvaluateError {
+    /// The step that failed: "translational slip", "rotational slip", "Nguyen's test",
+    /// "graspability", "contact wrenches" or "quality".
+    pub step: &'static str,
+    /// What the mechanics said.
+    #[source]
+    pub source: MechanicsError,
+}
+
+/// A mechanics result, its error tagged with the step that produced it.
+fn at<T>(step: &'static str, r: Result<T, MechanicsError>) -> Result<T, EvaluateError> {
+    r.map_err(|source| EvaluateError { step, source })
+}
+
 /// Monte Carlo trials of the planner's robust figure: a 95 % interval about +-0.1 wide at 0.5,
 /// for about 1 ms per grip (release build).
 pub const ROBUST_SAMPLES: usize = 100;
@@ -53,20 +76,26 @@ pub const ROBUST_SAMPLES: usize = 100;
 /// What every evaluation of one problem shares.
 #[derive(Clone, Debug)]
 pub struct Context {
+    /// The object's centre of mass (model frame).
     pub com: Point3<f64>,
+    /// The object's mass (kg).
     pub mass: f64,
     /// Acceleration including the disturbance (m/s^2).
     pub acceleration: f64,
     /// Safety factor including the realisation's force factor.
     pub safety: f64,
+    /// The friction coefficient between the pads and the object.
     pub mu: f64,
+    /// 1 / r, the torque scale of the grasp wrench space (1/m).
     pub torque_scale: f64,
+    /// How the pads' pressure spreads over a patch (rotational slip).
     pub pressure: PadPressure,
     /// The object's largest radius about its centre of mass (m).
     pub radius: f64,
 }
 
 impl Context {
+    /// The design load the slip formulas size the squeeze for.
     pub fn load(&self) -> Load {
         Load {
             mass: self.mass,
@@ -79,12 +108,18 @@ impl Context {
 /// The mechanics of one two-finger grip.
 #[derive(Clone, Debug)]
 pub struct Evaluation {
+    /// The contact patch's area (m^2).
     pub patch_area: f64,
     /// Patch extent for twisting (m).
     pub patch_extent: f64,
+    /// The patch's equivalent radius sqrt(A / pi) (m): the soft finger's.
     pub patch_radius: f64,
+    /// Translational slip: the squeeze that holds the load by friction.
     pub translational: TranslationalGrip,
+    /// Rotational slip: the squeeze that resists the load's moment about the grip axis.
     pub rotational: RotationalGrip,
+    /// Twisting: how far the fingers must open before the part twists out; `None` when the patch is
+    /// degenerate.
     pub twist: Option<Twist>,
     /// Squeeze per finger the grip needs (N): the larger of translational and rotational.
     pub force: f64,
@@ -92,9 +127,13 @@ pub struct Evaluation {
     pub epsilon_l1: Option<f64>,
     /// An upper bound of eps_L1 ([`epsilon_bound`]), for the optimistic score.
     pub epsilon_bound: f64,
+    /// Nguyen's test: the squeeze line against both friction cones.
     pub nguyen: NguyenTest,
+    /// The faces' graspability: psi against 2 atan(mu).
     pub graspability: Graspability,
+    /// The lever arm of rotational slip (m).
     pub eccentricity: f64,
+    /// Distance from the grip point to the centre of mass (m).
     pub com_distance: f64,
 }
 
@@ -122,16 +161,15 @@ pub fn patch(
 }
 
 /// Evaluates a pair with the patch of one approach: everything but the quality (the costly
-/// part), which [`quality_of`] adds when the grip is examined. Errors are the mechanics' (a
-/// degenerate contact, no friction) as text.
+/// part), which [`quality_of`] adds when the grip is examined.
 pub fn evaluate(
     ctx: &Context,
     pair: &PairCandidate,
     patch: (f64, f64, f64),
-) -> Result<Evaluation, String> {
+) -> Result<Evaluation, EvaluateError> {
     let (area, extent, radius) = patch;
     let load = ctx.load();
-    let translational = translational_grip(load, 2, ctx.mu).map_err(|e| e.to_string())?;
+    let translational = at("translational slip", translational_grip(load, 2, ctx.mu))?;
     let axis_normal = Vector3::z().cross(&pair.closing);
     // Below a nanometre the lever arm is rounding noise.
     let eccentricity = (ctx.com - pair.point).dot(&axis_normal).abs();
@@ -140,12 +178,17 @@ pub fn evaluate(
     } else {
         eccentricity
     };
-    let rotational = rotational_grip(load, 2, ctx.mu, eccentricity, radius, ctx.pressure)
-        .map_err(|e| e.to_string())?;
+    let rotational = at(
+        "rotational slip",
+        rotational_grip(load, 2, ctx.mu, eccentricity, radius, ctx.pressure),
+    )?;
     let twist = twist(pair.width, extent).ok();
     let contacts = contacts(pair);
-    let nguyen = nguyen_spatial(&contacts[0], &contacts[1], ctx.mu).map_err(|e| e.to_string())?;
-    let graspability = graspability(pair.psi, ctx.mu).map_err(|e| e.to_string())?;
+    let nguyen = at(
+        "Nguyen's test",
+        nguyen_spatial(&contacts[0], &contacts[1], ctx.mu),
+    )?;
+    let graspability = at("graspability", graspability(pair.psi, ctx.mu))?;
     Ok(Evaluation {
         patch_area: area,
         patch_extent: extent,
@@ -231,12 +274,14 @@ pub fn epsilon_bound(
     pair: &PairCandidate,
     patch_radius: f64,
     memory: &EpsilonMemory,
-) -> Result<f64, String> {
+) -> Result<f64, EvaluateError> {
     if let Some(e) = memory.known.get(&key(pair, patch_radius)) {
         return Ok(*e);
     }
-    let set = primitive_wrenches(&contacts(pair), &params(ctx, patch_radius))
-        .map_err(|e| e.to_string())?;
+    let set = at(
+        "contact wrenches",
+        primitive_wrenches(&contacts(pair), &params(ctx, patch_radius)),
+    )?;
     let ws = set.wrenches();
     let support = |d: &SVector<f64, 6>| {
         ws.iter()
@@ -268,13 +313,15 @@ pub fn epsilon_l1_of(
     pair: &PairCandidate,
     patch_radius: f64,
     memory: &mut EpsilonMemory,
-) -> Result<f64, String> {
+) -> Result<f64, EvaluateError> {
     let k = key(pair, patch_radius);
     if let Some(e) = memory.known.get(&k) {
         return Ok(*e);
     }
-    let set = primitive_wrenches(&contacts(pair), &params(ctx, patch_radius))
-        .map_err(|e| e.to_string())?;
+    let set = at(
+        "contact wrenches",
+        primitive_wrenches(&contacts(pair), &params(ctx, patch_radius)),
+    )?;
     let hull = ConvexHullSupport::new(set.wrenches());
     let settings = EpaSettings::default();
     let inside = settings.closure_tol * hull.scale();
@@ -302,8 +349,11 @@ pub fn quality_of(
     ctx: &Context,
     pair: &PairCandidate,
     patch_radius: f64,
-) -> Result<QualityReport, String> {
-    quality(&contacts(pair), &params(ctx, patch_radius)).map_err(|e| e.to_string())
+) -> Result<QualityReport, EvaluateError> {
+    at(
+        "quality",
+        quality(&contacts(pair), &params(ctx, patch_radius)),
+    )
 }
 
 /// Contacts as (point, inward normal), model frame.
@@ -358,18 +408,29 @@ pub fn add_robust(
 /// What [`stability`] needs of the grip besides its contacts.
 #[derive(Clone, Copy, Debug)]
 pub struct GripSummary {
+    /// The contact patch's equivalent radius (m).
     pub patch_radius: f64,
     /// Commanded squeeze per finger (N) and the hand's limit (N).
     pub force: f64,
+    /// The hand's limit per finger (N).
     pub force_limit: f64,
+    /// Whether the contacts are in force closure.
     pub force_closure: bool,
+    /// The grip's Ferrari-Canny eps_L1.
     pub epsilon_l1: f64,
 }
 
-/// Every stability check of a grip (see the module doc); `None` when the force distribution
-/// cannot be set up for these contacts.
-pub fn stability(ctx: &Context, contacts: &ContactPoints, grip: &GripSummary) -> Option<Stability> {
-    let problem = DistributionProblem {
+/// The force distribution problem of soft contacts with the object's friction and a patch of
+/// `patch_radius`, holding `load` (N) along -z at the centre of mass: what the stable-grasp
+/// phase and the stability checks both solve.
+pub fn load_problem(
+    ctx: &Context,
+    contacts: &ContactPoints,
+    patch_radius: f64,
+    load: f64,
+    objective: Objective,
+) -> DistributionProblem {
+    DistributionProblem {
         contacts: contacts
             .iter()
             .map(|(p, n)| ForceContact {
@@ -377,17 +438,49 @@ pub fn stability(ctx: &Context, contacts: &ContactPoints, grip: &GripSummary) ->
                 normal: *n,
                 mu: ctx.mu,
                 model: ContactModel::Soft,
-                patch_radius: Some(grip.patch_radius),
+                patch_radius: Some(patch_radius),
             })
             .collect(),
         center: ctx.com,
         external: ExternalWrench {
-            force: Vector3::new(0.0, 0.0, -ctx.mass * (units::GRAVITY + ctx.acceleration)),
+            force: Vector3::new(0.0, 0.0, -load),
             torque: Vector3::zeros(),
         },
         max_normal: None,
-        objective: Objective::TotalNormal,
-    };
+        objective,
+    }
+}
+
+/// The least squeeze per finger (N) with which the pair's soft contacts hold the design load
+/// m (g + a) along -z, every force inside its exact friction cone (the SOCP of
+/// [`load_problem`], least largest normal force); `None` when the solve does not succeed.
+///
+/// The slip formulas that size the squeeze assume the pads press parallel faces; on faces that
+/// meet at an angle (a wedge) or contacts whose normals leave the squeeze line, the exact
+/// distribution can need far more, and a grip commanded below it slips out whatever its
+/// formulas say (the YCB power drill's wedge needed 118 N per finger against 9.7 N).
+pub fn least_squeeze(ctx: &Context, pair: &PairCandidate, patch_radius: f64) -> Option<f64> {
+    let problem = load_problem(
+        ctx,
+        &pair_points(pair),
+        patch_radius.max(1e-6),
+        ctx.mass * (units::GRAVITY + ctx.acceleration),
+        Objective::MaxNormal,
+    );
+    let d = optimal_distribution(&problem).ok()?;
+    (d.status == DistributionStatus::Solved && d.max_normal.is_finite()).then_some(d.max_normal)
+}
+
+/// Every stability check of a grip (see the module doc); `None` when the force distribution
+/// cannot be set up for these contacts.
+pub fn stability(ctx: &Context, contacts: &ContactPoints, grip: &GripSummary) -> Option<Stability> {
+    let problem = load_problem(
+        ctx,
+        contacts,
+        grip.patch_radius,
+        ctx.mass * (units::GRAVITY + ctx.acceleration),
+        Objective::TotalNormal,
+    );
     let checks = fearing_checks(
         &problem,
         &GripForces {

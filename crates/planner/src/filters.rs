@@ -11,7 +11,7 @@ use super::result::{ReasonCount, Rejected, RejectionExample};
 #[derive(Clone, Copy, Debug, PartialEq, Eq, PartialOrd, Ord, Hash, Serialize)]
 #[serde(rename_all = "snake_case")]
 pub enum Reason {
-    /// Step 1.1: the faces meet at psi > 2 atan mu (the seed's graspability).
+    /// Step 1.1: the faces meet at psi > 2 atan mu (the graspability of Thapa's "Automatic Grasping Techniques").
     FrictionCone,
     /// Step 1.1: wider than the hand's opening.
     TooWide,

@@ -1,43 +1,53 @@
-//! The seed's four phases of a grasp (Fearing 1986) for the chosen grip: approach (from the
-//! pre-grasp pose along v_a, opened wider), initial touch (which finger meets the part first,
-//! how far each travels, how the pads sit on the faces), initial grab (Fearing's force angles,
-//! their curve as the part turns, and the motion when the squeeze is not collinear with the
-//! normals) and stable grasp (the squeeze, checked against the least forces that hold the load
-//! with every force in its exact friction cone).
+//! The four phases of a grasp (Fearing 1986, as Bhola Thapa's "Automatic Grasping Techniques
+//! Used in Robot or Automatic Machine to Grasp Intricate Solid Object" applies them) for the
+//! chosen grip: approach (from the pre-grasp pose along v_a, opened wider), initial touch (which
+//! finger meets the part first, how far each travels, how the pads sit on the faces), initial
+//! grab (Fearing's force angles, their curve as the part turns, and the motion when the squeeze
+//! is not collinear with the normals) and stable grasp (the squeeze, checked against the least
+//! forces that hold the load with every force in its exact friction cone).
 
 use nalgebra::{Point2, Point3, Vector2, Vector3};
 
 use geometry::SweepOutcome;
-use mechanics::ContactModel;
-use mechanics::distribution::{
-    DistributionProblem, DistributionStatus, ExternalWrench, ForceContact, Objective,
-    optimal_distribution,
-};
+use mechanics::distribution::{DistributionStatus, Objective, optimal_distribution};
 use mechanics::force_angle::{
     Rotation, finger_couple, force_angle_curve, force_angles_at, settles_at,
 };
 use units::GRAVITY;
 
-use super::evaluate::Context;
+use super::evaluate::{Context, load_problem};
 use super::result::{DistributionCheck, Phase};
 
 /// Samples of the force-angle curve, over part rotations of +-[`CURVE_RANGE_DEG`].
 pub const CURVE_SAMPLES: usize = 37;
+/// Half the range of part rotations over which the force-angle curve is sampled (deg).
 pub const CURVE_RANGE_DEG: f64 = 45.0;
 
 /// What the phases need to know of the chosen two-finger grip (model frame).
 pub struct TwoFingerGrip<'a> {
+    /// The pads' centre, the gripper frame's origin (model frame).
     pub point: Point3<f64>,
+    /// The approach direction v_a (unit).
     pub approach: Vector3<f64>,
+    /// The closing direction v_o (unit).
     pub closing: Vector3<f64>,
+    /// The two contacts (model frame).
     pub contacts: &'a [Point3<f64>; 2],
+    /// Their inward unit normals.
     pub normals: &'a [Vector3<f64>; 2],
+    /// The opening at the grip (m).
     pub width: f64,
+    /// The opening before the pads close (m).
     pub pre_grasp_width: f64,
+    /// How far back the approach starts (m).
     pub standoff: f64,
+    /// The commanded squeeze per finger (N).
     pub force: f64,
+    /// The hand's limit per finger (N).
     pub force_limit: f64,
+    /// The contact patch's equivalent radius (m).
     pub patch_radius: f64,
+    /// The approach sweep's outcome, when it was run.
     pub sweep: Option<SweepOutcome>,
 }
 
@@ -58,25 +68,13 @@ pub fn distribution_check(
     patch_radius: f64,
 ) -> Option<DistributionCheck> {
     let load = ctx.mass * (GRAVITY + ctx.acceleration) * ctx.safety;
-    let problem = DistributionProblem {
-        contacts: contacts
-            .iter()
-            .map(|(p, n)| ForceContact {
-                point: *p,
-                normal: *n,
-                mu: ctx.mu,
-                model: ContactModel::Soft,
-                patch_radius: Some(patch_radius.max(1e-6)),
-            })
-            .collect(),
-        center: ctx.com,
-        external: ExternalWrench {
-            force: Vector3::new(0.0, 0.0, -load),
-            torque: Vector3::zeros(),
-        },
-        max_normal: None,
-        objective: Objective::MaxNormal,
-    };
+    let problem = load_problem(
+        ctx,
+        contacts,
+        patch_radius.max(1e-6),
+        load,
+        Objective::MaxNormal,
+    );
     let d = optimal_distribution(&problem).ok()?;
     Some(DistributionCheck {
         status: match d.status {
@@ -230,17 +228,28 @@ pub fn two_finger(
         &[(g.contacts[0], g.normals[0]), (g.contacts[1], g.normals[1])],
         g.patch_radius,
     );
-    let stable = Phase::StableGrasp {
+    let stable = stable_grasp(g.force, 2, g.force_limit, check);
+    vec![approach, touch, grab, stable]
+}
+
+/// The stable-grasp phase of `fingers` fingers each squeezing `force` (N) of the hand's
+/// `force_limit`, with the least forces that hold the load (`check`).
+pub fn stable_grasp(
+    force: f64,
+    fingers: usize,
+    force_limit: f64,
+    check: Option<DistributionCheck>,
+) -> Phase {
+    Phase::StableGrasp {
         summary: format!(
             "squeeze with {:.1} N per finger ({:.0}% of the {:.1} N allowed)",
-            g.force,
-            100.0 * g.force / g.force_limit.max(f64::MIN_POSITIVE),
-            g.force_limit
+            force,
+            100.0 * force / force_limit.max(f64::MIN_POSITIVE),
+            force_limit
         ),
-        force: g.force,
-        total_force: 2.0 * g.force,
-        force_limit: g.force_limit,
+        force,
+        total_force: fingers as f64 * force,
+        force_limit,
         check,
-    };
-    vec![approach, touch, grab, stable]
+    }
 }

@@ -25,12 +25,19 @@ pub const EPSILON_FULL: f64 = 0.1;
 /// The raw criteria of one grip.
 #[derive(Clone, Copy, Debug)]
 pub struct Criteria {
+    /// The squeeze per finger the grip needs (N).
     pub force: f64,
+    /// The hand's limit per finger (N).
     pub force_limit: f64,
+    /// The design load's moment arm about the grip point (m).
     pub com_distance: f64,
+    /// The object's largest radius about its centre of mass (m), the distance scale.
     pub radius: f64,
+    /// The contact patch's area (m^2).
     pub contact_area: f64,
+    /// The pad's area (m^2).
     pub pad_area: f64,
+    /// Ferrari-Canny eps_L1 (or its upper bound while unexamined).
     pub epsilon_l1: f64,
     /// (extra opening, critical angle) of twisting; `None` for three contacts.
     pub twist: Option<(f64, f64)>,

@@ -44,12 +44,17 @@ pub const WRAP_FORCE_FACTOR: f64 = 1.5;
 /// The grasp families of the Cutkosky tree.
 #[derive(Clone, Copy, Debug, PartialEq, Eq)]
 pub enum Family {
+    /// Power grasps of prismatic parts (wraps): the hand closes round a long part.
     PowerPrismatic,
+    /// Power grasps of round parts (disk, sphere).
     PowerCircular,
+    /// Holds without a squeeze: hook, platform, push.
     NonPrehensile,
+    /// The lateral pinch: the thumb against the side of the index finger.
     Lateral,
     /// The thumb against this many fingers.
     PrecisionPrismatic(u32),
+    /// Precision grasps of round parts (precision disk and sphere, tripod).
     PrecisionCircular,
 }
 
@@ -97,12 +102,16 @@ impl Family {
 /// How a grasp is planned.
 #[derive(Clone, Debug, PartialEq, Eq)]
 pub enum Kind {
+    /// Two opposed pads or fingertips squeezing the part.
     TwoFinger,
+    /// Three fingertips in force closure.
     ThreeContact,
+    /// No squeeze: the part hangs on, rests on or is pushed by the hand.
     NonPrehensile,
 }
 
 impl Kind {
+    /// The strategy's kind as the plan names it.
     pub fn name(&self) -> &'static str {
         match self {
             Kind::TwoFinger => "two_finger",
@@ -115,13 +124,17 @@ impl Kind {
 /// The plan of realisation: what to search and with which pads, reach and force.
 #[derive(Clone, Debug)]
 pub struct Strategy {
+    /// How many contacts and how they are made.
     pub kind: Kind,
+    /// The grasp family the realisation came from.
     pub family: Family,
     /// The engine's verdict.
     pub engine: Realisation,
     /// Pad [width, length] at each contact.
     pub pad: [f64; 2],
+    /// The least opening of the hand (m).
     pub min_opening: f64,
+    /// The widest opening of the hand (m).
     pub max_opening: f64,
     /// Force before planner.max_force_fraction (N per finger).
     pub force_limit: f64,
@@ -132,8 +145,11 @@ pub struct Strategy {
     /// The palm box of the collision model, when not the hand's (palm opposition: the palm is
     /// itself a contact, so only a thin bar joins the two virtual fingers).
     pub palm: Option<[f64; 3]>,
+    /// How the hand realises the grasp, in words ("two pads on two opposite faces").
     pub model: String,
+    /// The hand's parts that act as the grasp's virtual fingers ("finger a", "hand").
     pub virtual_fingers: Vec<String>,
+    /// A note for the plan on how the realisation differs from the grasp, when it does.
     pub note: Option<String>,
 }
 

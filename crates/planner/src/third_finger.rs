@@ -1,15 +1,16 @@
-//! The seed's third finger (figures 8-9) as advice when two fingers cannot hold the part: two
+//! The third finger of Bhola Thapa's "Automatic Grasping Techniques Used in Robot or Automatic
+//! Machine to Grasp Intricate Solid Object" (figures 8-9) as advice when two fingers cannot hold the part: two
 //! faces meeting at psi beyond 2 atan(mu) leave the squeeze outside a friction cone, but a third
 //! push elsewhere on the part can bring both finger forces back inside their cones.
 //!
-//! The question is planar, as in the seed: the plane spanned by the two faces' normals, through
+//! The question is planar, as in the paper: the plane spanned by the two faces' normals, through
 //! the middle of the pair. In it the fingers close along the bisector of the normals and touch
 //! the faces' planes; the third finger may touch the part's cross-section in that plane (the mesh
 //! cut by the plane, one candidate per cut triangle, away from the two faces). The mechanics
 //! ([`mechanics::regrasp::third_finger`]) gives, for each candidate, whether some push
 //! inside its own cone restores equilibrium with every force inside its cone, the directions
 //! that work and the least and greatest push, relative to the squeeze. No external load is
-//! included: the seed's construction is about holding at all, before the part's weight.
+//! included: the paper's construction is about holding at all, before the part's weight.
 
 use nalgebra::{Point2, Point3, Vector2, Vector3};
 
@@ -29,9 +30,13 @@ const MIN_IN_PLANE: f64 = 0.3;
 /// angle between them.
 #[derive(Clone, Copy)]
 pub struct Pair<'a> {
+    /// The first face of the pair.
     pub fa: &'a Facet,
+    /// The second face of the pair.
     pub fb: &'a Facet,
+    /// The two faces' facet numbers.
     pub facets: [usize; 2],
+    /// The angle between the faces' planes (rad).
     pub psi: f64,
 }
 

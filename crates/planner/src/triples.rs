@@ -19,7 +19,7 @@ use super::PlanError;
 use super::candidates::PAD_INDENTATION;
 use super::collision;
 use super::filters::{Reason, Tally};
-use super::phases::distribution_check;
+use super::phases::{distribution_check, stable_grasp};
 use super::rank::{self, Criteria};
 use super::result::{
     CandidateCounts, Grip, GripContact, Margins, Phase, RejectionExample, Score, SlipMargin, Source,
@@ -27,6 +27,7 @@ use super::result::{
 use super::settings::{APPROACH_CLEARANCE, CONE_EDGES};
 use super::two_finger::{ALTERNATIVES, Inputs, Outcome, Ranked, orientation};
 
+/// A three-contact grip that passed the mechanics, waiting for the sweep.
 struct Feasible {
     id: usize,
     triple: usize,
@@ -39,6 +40,18 @@ struct Feasible {
     epsilon_linf: f64,
     rank: usize,
     score: Score,
+}
+
+impl Feasible {
+    /// The hand's pose for this grip of `triple`: at the contacts' centre, along its approach.
+    fn pose(&self, triple: &ContactTriple) -> GripPose {
+        GripPose {
+            point: triple.centre,
+            approach: self.approach,
+            closing: self.closing,
+            opening: self.opening,
+        }
+    }
 }
 
 fn v3(v: &Vector3<f64>) -> [f64; 3] {
@@ -275,12 +288,7 @@ pub fn search(inp: &Inputs<'_>, tally: &mut Tally) -> Result<Outcome, PlanError>
         let Some(t) = triples.get(f.triple) else {
             continue;
         };
-        let pose = GripPose {
-            point: t.centre,
-            approach: f.approach,
-            closing: f.closing,
-            opening: f.opening,
-        };
+        let pose = f.pose(t);
         counts.swept += 1;
         // The fingers end on the contacts: the object check allows a touch there.
         let verdict = collision::sweep(
@@ -346,12 +354,7 @@ pub fn search(inp: &Inputs<'_>, tally: &mut Tally) -> Result<Outcome, PlanError>
         ) else {
             continue;
         };
-        let pose = GripPose {
-            point: t.centre,
-            approach: f.approach,
-            closing: f.closing,
-            opening: f.opening,
-        };
+        let pose = f.pose(t);
         let area = std::f64::consts::PI * f.patch_radius * f.patch_radius;
         let pre = (f.opening + 2.0 * APPROACH_CLEARANCE).min(inp.strategy.max_opening);
         let com_distance = (t.centre - inp.ctx.com).norm();
@@ -525,17 +528,6 @@ fn triple_phases(
             motion: super::result::Rotation::None,
             settles_at: None,
         },
-        Phase::StableGrasp {
-            summary: format!(
-                "squeeze with {:.1} N per finger ({:.0}% of the {:.1} N allowed)",
-                f.force,
-                100.0 * f.force / inp.force_limit.max(f64::MIN_POSITIVE),
-                inp.force_limit
-            ),
-            force: f.force,
-            total_force: 3.0 * f.force,
-            force_limit: inp.force_limit,
-            check,
-        },
+        stable_grasp(f.force, 3, inp.force_limit, check),
     ]
 }

@@ -1,4 +1,6 @@
-//! The seed's gripping-position strategy for two opposed pads, every step counted:
+//! The gripping-position strategy for two opposed pads of Bhola Thapa, "Automatic Grasping
+//! Techniques Used in Robot or Automatic Machine to Grasp Intricate Solid Object", every step
+//! counted:
 //! 1.1 contact pairs, 1.2 approach directions, 1.3 interference and grip points
 //! ([`super::candidates`], [`super::collision`]); 2. mechanics, thresholds and ranking
 //! ([`super::evaluate`], [`super::rank`]); 3. from the best down, the approach swept against the
@@ -29,6 +31,10 @@ pub const REACH_TRIES: usize = 3;
 /// Surface samples (besides the vertices) that stand for the object when the palm's reach is
 /// estimated.
 pub const REACH_SAMPLES: usize = 2048;
+
+/// Points along the pad's length tried for a curved contact when the pad must stand back
+/// from the pair's own contact: from the pad's deepest usable point to its shallowest.
+pub const CURVED_DEPTHS: usize = 5;
 
 /// Depths tried for each pair and approach: the deepest the support and the palm allow, then
 /// each a quarter of the pad's length shallower (a finger that meets the part lower down may
@@ -84,36 +90,47 @@ fn place(
                     ..pair.clone()
                 });
             }
-            let g = pair.point - approach * (shift - slack);
             let miss = || {
                 format!(
-                    "moved {:.1} mm back, the jaw's line leaves the part or its friction cones",
+                    "moved {:.1} mm back, the jaw's line leaves the part or its friction cones \
+                     wherever it meets the pad",
                     (shift - slack) * 1e3
                 )
             };
-            let a = antipodal_through(inp.model, &g, &pair.closing).ok_or_else(miss)?;
             let phi = inp.ctx.mu.max(0.0).atan();
-            if a.angle1 > phi
-                || a.angle2 > phi
-                || a.width > inp.strategy.max_opening
-                || a.width < inp.strategy.min_opening
-            {
-                return Err(miss());
+            // The contact may sit anywhere along the pad, `slack` either side of its centre:
+            // the deepest point first (nearest the pair the search found), then further back.
+            // A curved part that narrows or turns away at one height often has an antipodal
+            // line a little higher, as a person's pinch slides up a round body.
+            for k in 0..CURVED_DEPTHS {
+                let ahead = slack - 2.0 * slack * k as f64 / (CURVED_DEPTHS - 1) as f64;
+                let g = centre + approach * ahead;
+                let Some(a) = antipodal_through(inp.model, &g, &pair.closing) else {
+                    continue;
+                };
+                if a.angle1 > phi
+                    || a.angle2 > phi
+                    || a.width > inp.strategy.max_opening
+                    || a.width < inp.strategy.min_opening
+                {
+                    continue;
+                }
+                return Ok(PairCandidate {
+                    point: a.centre(),
+                    pad_centre: a.centre() - approach * ahead,
+                    contacts: [a.p1, a.p2],
+                    normals: [-a.n1, -a.n2],
+                    width: a.width,
+                    psi: (-a.n1.dot(&a.n2)).clamp(-1.0, 1.0).acos(),
+                    curved_patch: Some(
+                        (a.width * candidates::PAD_INDENTATION)
+                            .sqrt()
+                            .min(0.5 * pad[0].min(pad[1])),
+                    ),
+                    ..pair.clone()
+                });
             }
-            Ok(PairCandidate {
-                point: a.centre(),
-                pad_centre: a.centre() - approach * slack,
-                contacts: [a.p1, a.p2],
-                normals: [-a.n1, -a.n2],
-                width: a.width,
-                psi: (-a.n1.dot(&a.n2)).clamp(-1.0, 1.0).acos(),
-                curved_patch: Some(
-                    (a.width * candidates::PAD_INDENTATION)
-                        .sqrt()
-                        .min(0.5 * pad[0].min(pad[1])),
-                ),
-                ..pair.clone()
-            })
+            Err(miss())
         }
     }
 }
@@ -147,9 +164,13 @@ fn pose_of(cand: &PairCandidate, approach: &Vector3<f64>) -> GripPose {
 
 /// A clear grip, ready for the plan.
 pub struct Ranked {
+    /// The grip, as the plan reports it (world frame).
     pub grip: Grip,
+    /// Its score and the terms that made it.
     pub score: Score,
+    /// Its margins: slip, twist, quality and the named stability checks.
     pub margins: Margins,
+    /// Its Ferrari-Canny eps_L1 (0 without force closure).
     pub epsilon_l1: f64,
 }
 
@@ -157,8 +178,11 @@ pub struct Ranked {
 pub struct Outcome {
     /// The chosen grip first, then the alternatives.
     pub ranked: Vec<Ranked>,
+    /// The four phases of the chosen grip (empty without one).
     pub phases: Vec<Phase>,
+    /// What the search counted: facets, pairs, grips, feasible, swept, clear.
     pub counts: CandidateCounts,
+    /// The least facet area that can carry a pad (m^2), for the text's explanations.
     pub min_facet_area: f64,
     /// No grip, and a face pair beyond the friction limit: where a third finger would help.
     pub third_finger: Option<ThirdFingerAdvice>,
@@ -166,17 +190,27 @@ pub struct Outcome {
 
 /// Everything the search needs.
 pub struct Inputs<'a> {
+    /// The object's geometry in its resting or given pose (model frame).
     pub model: &'a ObjectModel,
+    /// The hand's dimensions and limits.
     pub hand: &'a HandModel,
+    /// The realisation's reach: pads, opening, palm.
     pub strategy: &'a Strategy,
+    /// The mechanics every evaluation shares (load, friction, torque scale).
     pub ctx: &'a Context,
+    /// The ranking's weights, as the rules set them.
     pub weights: &'a Weights,
+    /// The squeeze the hand can give per finger (N).
     pub force_limit: f64,
+    /// planner.min_epsilon: grips below it are refused.
     pub min_epsilon: Option<f64>,
+    /// How far back along -v_a the approach starts (m).
     pub standoff: f64,
     /// planner.support_clearance: the hand's lowest point stays this far above the support.
     pub support_clearance: f64,
+    /// Where the object stands on the support.
     pub placement: &'a Placement,
+    /// The support plane and the obstacles, for the approach sweep.
     pub scene: &'a Scene,
 }
 
@@ -213,6 +247,8 @@ struct Queued {
     tries: usize,
     /// The epsilon memory's version when the bound was made.
     bound_version: usize,
+    /// Whether the squeeze was checked against the exact force distribution.
+    squeeze_checked: bool,
 }
 
 /// Orders the queue: best score first (scores compared to 1e-9), then the lower candidate
@@ -240,9 +276,10 @@ fn assess(
             "the pad does not cover the faces' overlap".into(),
         ));
     };
-    let mut eval = evaluate::evaluate(inp.ctx, cand, patch).map_err(|m| (Reason::Degenerate, m))?;
+    let mut eval = evaluate::evaluate(inp.ctx, cand, patch)
+        .map_err(|e| (Reason::Degenerate, e.to_string()))?;
     eval.epsilon_bound = evaluate::epsilon_bound(inp.ctx, cand, eval.patch_radius, memory)
-        .map_err(|m| (Reason::Degenerate, m))?;
+        .map_err(|e| (Reason::Degenerate, e.to_string()))?;
     if eval.epsilon_bound.is_nan() || eval.epsilon_bound <= 0.0 {
         return Err((
             Reason::NoForceClosure,
@@ -266,7 +303,7 @@ fn assess(
 /// g, (G d_h + a d) / (G + a), with d_h the horizontal distance from g to the vertical through
 /// the centre of mass, d the whole distance and a the task's acceleration in any direction.
 /// Gravity has no moment about a grip straight above or below the centre of mass (a box
-/// gripped from above near its top hangs from the pads; the seed's "close to the centre of
+/// gripped from above near its top hangs from the pads; the paper's "close to the centre of
 /// mass" is about the torque the pads must resist), an acceleration has a moment over the
 /// whole distance.
 pub fn load_arm(ctx: &Context, g: &Point3<f64>) -> f64 {
@@ -301,7 +338,7 @@ fn examine_quality(
     q: &mut Queued,
 ) -> Result<(), (Reason, String)> {
     let eps = evaluate::epsilon_l1_of(inp.ctx, &q.cand, q.eval.patch_radius, memory)
-        .map_err(|m| (Reason::Degenerate, m))?;
+        .map_err(|e| (Reason::Degenerate, e.to_string()))?;
     if eps.is_nan() || eps <= 0.0 {
         let m = q.eval.nguyen.margin.to_degrees();
         let line = if m >= 0.05 {
@@ -344,9 +381,50 @@ pub fn search(
     tally: &mut Tally,
     notes: &mut Vec<String>,
 ) -> Result<Outcome, PlanError> {
+    let before = tally.clone();
+    let mut first_notes = Vec::new();
+    let (first, antipodal_run) = search_with(inp, tally, &mut first_notes, false)?;
+    if !first.ranked.is_empty() || antipodal_run {
+        notes.extend(first_notes);
+        return Ok(first);
+    }
+    // A part classed as a box has its face pairs searched alone (fast, and its faces are what
+    // a jaw holds). When none of them gives a grip (bevelled sides, a part made of several
+    // convex pieces whose inner faces pair up), the antipodal sampler may still find a line a
+    // jaw can squeeze, as a person pinches a faceted stone across its narrow middle.
+    let mut second_tally = before;
+    let mut second_notes = Vec::new();
+    let (second, _) = search_with(inp, &mut second_tally, &mut second_notes, true)?;
+    if second.ranked.is_empty() {
+        notes.extend(first_notes);
+        return Ok(first);
+    }
+    *tally = second_tally;
+    notes.extend(second_notes);
+    notes.push(
+        "no face pair gave a grip, so antipodal pairs were sampled as on a curved part".into(),
+    );
+    Ok(second)
+}
+
+/// [`search`] with the antipodal sampler run as the part's class says, or always; also says
+/// whether it ran.
+fn search_with(
+    inp: &Inputs<'_>,
+    tally: &mut Tally,
+    notes: &mut Vec<String>,
+    always_antipodal: bool,
+) -> Result<(Outcome, bool), PlanError> {
     let placement = inp.placement;
     let world = |p: &Point3<f64>| placement.world(p);
-    let set: PairSet = candidates::pairs(inp.model, inp.strategy, inp.ctx.mu, &world, tally)?;
+    let set: PairSet = candidates::pairs(
+        inp.model,
+        inp.strategy,
+        inp.ctx.mu,
+        &world,
+        tally,
+        always_antipodal,
+    )?;
     let jaw = collision::jaw(inp.hand, inp.strategy);
     jaw.validate()?;
     let support = placement.support_in_model();
@@ -404,7 +482,7 @@ pub fn search(
     for (pi, pair) in set.pairs.iter().enumerate() {
         for approach in candidates::approaches(&pair.closing)? {
             // The deepest the pads may go: the fingertips stop the clearance above the support,
-            // and the palm clears the object's extent within its footprint (the seed's step
+            // and the palm clears the object's extent within its footprint (Thapa's step
             // 1.3, "choose a grip g close to the centre of mass", with fingers of real length).
             let pose = pose_of(pair, &approach);
             let reach = collision::reach_shift(&reach_points, &jaw, &pose);
@@ -456,6 +534,7 @@ pub fn search(
                         shift,
                         tries: 0,
                         bound_version: 0,
+                        squeeze_checked: false,
                     }),
                     Err((r, detail)) => reject(tally, id, &cand, &approach, r, detail),
                 }
@@ -501,6 +580,36 @@ pub fn search(
             }
             continue;
         }
+        // The squeeze must also hold the load by the exact force distribution (the slip
+        // formulas assume parallel faces): raised to it, times the safety factor, when it is
+        // short, or refused when the hand cannot give that much.
+        if !q.squeeze_checked {
+            q.squeeze_checked = true;
+            if let Some(need) = evaluate::least_squeeze(inp.ctx, &q.cand, q.eval.patch_radius)
+                && need > q.eval.force
+            {
+                let want = need * inp.ctx.safety;
+                if want > inp.force_limit {
+                    reject(
+                        tally,
+                        q.id,
+                        &q.cand,
+                        &q.approach,
+                        Reason::ForceLimit,
+                        format!(
+                            "the least forces that hold the load need {need:.1} N per finger, \
+                             {want:.1} N with the safety factor; {:.1} N allowed",
+                            inp.force_limit
+                        ),
+                    );
+                    continue;
+                }
+                q.eval.force = want;
+                q.score = score_of(inp, &q.cand, &q.eval, q.eval.epsilon_l1.unwrap_or(0.0));
+                queue.push(q);
+                continue;
+            }
+        }
         // Alternatives come from other pairs first: another grip of a pair already clear is
         // examined only if the distinct pairs run out.
         if pairs_clear.contains(&q.pair) {
@@ -541,6 +650,7 @@ pub fn search(
                             shift,
                             tries: q.tries + 1,
                             bound_version: memory.version(),
+                            squeeze_checked: false,
                             ..q
                         }),
                         Err((r, detail)) => reject(tally, q.id, &cand, &q.approach, r, detail),
@@ -702,13 +812,16 @@ pub fn search(
             )
         })
         .flatten();
-    Ok(Outcome {
-        ranked,
-        phases: phases_out,
-        counts,
-        min_facet_area: set.min_facet_area,
-        third_finger,
-    })
+    Ok((
+        Outcome {
+            ranked,
+            phases: phases_out,
+            counts,
+            min_facet_area: set.min_facet_area,
+            third_finger,
+        },
+        set.antipodal_run,
+    ))
 }
 
 fn ranked_grip(
