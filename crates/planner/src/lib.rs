@@ -20,6 +20,8 @@
 //!   for the chosen grip;
 //! - [`result`]: the plan's types and JSON; [`text`]: the text for people.
 
+#![warn(missing_docs)]
+
 pub mod candidates;
 pub mod collision;
 pub mod drawing;

@@ -49,26 +49,35 @@ impl Status {
 /// Everything the planner concluded about one problem.
 #[derive(Clone, Debug, Serialize)]
 pub struct Plan {
+    /// The schema's name and version ([`SCHEMA`]).
     pub schema: &'static str,
+    /// Whether a grasp was found.
     pub status: Status,
     /// The problem file.
     pub file: String,
     /// Why there is no grasp (status `no_grasp` only).
     pub reason: Option<String>,
+    /// The object as the planner saw it.
     pub object: ObjectSummary,
+    /// The hand as the planner modelled it.
     pub hand: HandSummary,
+    /// The load the grip must hold.
     pub task: TaskSummary,
     /// The chosen grasp type (absent when the rules chose none).
     pub grasp_type: Option<GraspType>,
     /// The chosen grip (absent without a grip: no grasp, or a non-prehensile hold).
     pub grip: Option<Grip>,
+    /// Every margin of the chosen grip.
     pub margins: Option<Margins>,
+    /// The chosen grip's ranking score.
     pub score: Option<Score>,
     /// The four phases of the chosen grip (approach, initial touch, initial grab, stable grasp).
     pub phases: Vec<Phase>,
     /// The next best clear grips, best first.
     pub alternatives: Vec<Alternative>,
+    /// Rejected candidates, by reason.
     pub rejected: Rejected,
+    /// How many candidates each stage produced.
     pub candidates: CandidateCounts,
     /// The grip as a moveit_msgs/Grasp.
     pub moveit: Option<MoveitGrasp>,
@@ -76,6 +85,7 @@ pub struct Plan {
     pub non_prehensile: Option<NonPrehensile>,
     /// The engine's explanation of the choice.
     pub explanation: Option<Why>,
+    /// The conventions and parameters the plan used.
     pub settings: Settings,
     /// What the loader, the rules and the planner assumed or noticed.
     pub notes: Vec<String>,
@@ -96,14 +106,18 @@ pub struct ThirdFingerAdvice {
     pub facets: [usize; 2],
     /// The angle between the faces (rad) and the friction that would hold them: tan(psi / 2).
     pub psi: f64,
+    /// tan(psi / 2), the least friction two fingers would need.
     pub needed_mu: f64,
     /// The plane's normal; the fingers' contacts on the faces' planes; the squeeze direction
     /// (finger a pushes along it, finger b against it).
     pub plane_normal: [f64; 3],
+    /// Where fingers a and b touch the faces' planes.
     pub contacts: [[f64; 3]; 2],
+    /// The squeeze direction.
     pub squeeze: [f64; 3],
     /// Points of the part's cross-section tried, and those where a third push works.
     pub candidates: usize,
+    /// Of those, the points where a third push works.
     pub feasible: usize,
     /// The working location that needs the least push.
     pub best: ThirdFingerPush,
@@ -112,6 +126,7 @@ pub struct ThirdFingerAdvice {
 /// A third finger's contact and push.
 #[derive(Clone, Debug, PartialEq, Serialize)]
 pub struct ThirdFingerPush {
+    /// The contact point.
     pub point: [f64; 3],
     /// Inward normal, in the plane.
     pub normal: [f64; 3],
@@ -120,21 +135,26 @@ pub struct ThirdFingerPush {
     pub direction_from_normal: [f64; 2],
     /// Least and greatest push, in units of the squeeze (the greatest is null when unbounded).
     pub magnitude_min: f64,
+    /// The greatest push (null when unbounded).
     pub magnitude_max: Option<f64>,
 }
 
 /// The object as the planner saw it.
 #[derive(Clone, Debug, Serialize)]
 pub struct ObjectSummary {
+    /// The object's name.
     pub name: String,
+    /// The shape class the rules see (`cylinder`, `box`, ...).
     pub shape_class: Option<String>,
     /// `box`, `cylinder`, ..., or `mesh`; `none` for an object given by facts only.
     pub primitive: String,
+    /// Mass (kg).
     pub mass: f64,
     /// World frame.
     pub centre_of_mass: [f64; 3],
     /// Oriented-box extents, longest first.
     pub extents: [f64; 3],
+    /// Triangles of the model (0 for an object given by facts only).
     pub triangles: usize,
     /// The object's pose in the world: the rigid motion that takes the source's own
     /// coordinates (a mesh file's vertices after `scale`, in metres; a primitive's canonical
@@ -147,7 +167,9 @@ pub struct ObjectSummary {
 /// A position and an orientation (unit quaternion x, y, z, w).
 #[derive(Clone, Copy, Debug, PartialEq, Serialize)]
 pub struct Pose {
+    /// Position (m).
     pub position: [f64; 3],
+    /// Orientation as a unit quaternion x, y, z, w.
     pub orientation: [f64; 4],
 }
 
@@ -168,25 +190,34 @@ impl Pose {
 /// The hand as the planner modelled it.
 #[derive(Clone, Debug, Serialize)]
 pub struct HandSummary {
+    /// The hand's name.
     pub name: String,
+    /// The hand's kind, as the library names it.
     pub kind: String,
+    /// Smallest opening (m).
     pub min_opening: f64,
+    /// Largest opening (m).
     pub max_opening: f64,
+    /// Largest squeeze per finger (N).
     pub max_force: f64,
     /// Pad [width, length].
     pub pad: [f64; 2],
+    /// The pads' material, when known.
     pub pad_material: Option<String>,
     /// mu between pad and object.
     pub friction: f64,
     /// Finger [length, width, thickness] and palm [x, y, z] used for interference and sweeps.
     pub finger: [f64; 3],
+    /// Palm [x, y, z] (m).
     pub palm: [f64; 3],
 }
 
 /// The load the grip must hold.
 #[derive(Clone, Debug, Serialize)]
 pub struct TaskSummary {
+    /// The task's name.
     pub name: Option<String>,
+    /// What the task does with the part.
     pub action: Option<String>,
     /// m/s^2 on top of gravity.
     pub acceleration: f64,
@@ -201,12 +232,15 @@ pub struct TaskSummary {
 pub struct GraspType {
     /// `cutkosky.medium_wrap`.
     pub node: String,
+    /// The node's label (`Thumb-4 Finger`).
     pub label: String,
     /// Cutkosky number, when the node has one.
     pub number: Option<u32>,
     /// Node names from the root down.
     pub path: Vec<String>,
+    /// The rules' combined belief in it.
     pub belief: f64,
+    /// How the hand realises it.
     pub realisation: RealisationInfo,
 }
 
@@ -223,6 +257,7 @@ pub struct RealisationInfo {
     pub virtual_fingers: Vec<String>,
     /// Multiplies the safety factor (above 1 for a wrap approximated by two faces).
     pub force_factor: f64,
+    /// Why the realisation differs from the grasp type, when it does.
     pub note: Option<String>,
 }
 
@@ -256,6 +291,7 @@ pub enum Source {
 pub struct Grip {
     /// Candidate number (stable for one input).
     pub candidate: usize,
+    /// Where the candidate came from.
     pub source: Source,
     /// The gripper frame's origin: midway between the pads' centres (world frame). The pads
     /// meet the part anywhere along their length, so this may lie behind the grip point g along
@@ -282,6 +318,7 @@ pub struct Grip {
     pub force: f64,
     /// The most the hand may squeeze here (N).
     pub force_limit: f64,
+    /// The contacts, finger by finger.
     pub contacts: Vec<GripContact>,
     /// Distance from g to the centre of mass (m).
     pub com_distance: f64,
@@ -299,6 +336,7 @@ pub struct Margins {
     pub rotational: Option<SlipMargin<RotationalGrip>>,
     /// Twisting: how far the fingers must open before the part can twist out.
     pub twist: Option<Twist>,
+    /// Whether the contact wrenches are in force closure.
     pub force_closure: bool,
     /// Rank of the contact wrenches (6 for force closure in 3-D).
     pub rank: usize,
@@ -356,7 +394,9 @@ pub struct Stability {
 /// loads this mode, e.g. no torque about the grip axis).
 #[derive(Clone, Debug, Serialize)]
 pub struct SlipMargin<T> {
+    /// The mechanics' result.
     pub check: T,
+    /// The safety the grip's force achieves against it.
     pub safety_achieved: Option<f64>,
 }
 
@@ -647,6 +687,7 @@ impl From<&mechanics::force_angle::ForceAngleCurve> for ForceAngleCurve {
 pub struct ScoreTerm {
     /// `force`, `com_distance`, `contact_area`, `epsilon`, `twist`, `slip`.
     pub name: &'static str,
+    /// The term's weight (planner.weight_*).
     pub weight: f64,
     /// The criterion mapped to 0..1, higher better (docs/PLAN_JSON.md gives each mapping).
     pub value: f64,
@@ -654,13 +695,16 @@ pub struct ScoreTerm {
     pub contribution: f64,
     /// The raw criterion and its unit, for people.
     pub raw: f64,
+    /// The raw criterion's unit.
     pub unit: &'static str,
 }
 
 /// The ranking score of a grip: the sum of the contributions, in 0..1.
 #[derive(Clone, Debug, Serialize)]
 pub struct Score {
+    /// The sum of the contributions, in 0..1.
     pub total: f64,
+    /// Each term.
     pub terms: Vec<ScoreTerm>,
 }
 
@@ -669,18 +713,24 @@ pub struct Score {
 pub struct Alternative {
     /// 2 for the first alternative (the chosen grip is rank 1).
     pub rank: usize,
+    /// The grip.
     pub grip: Grip,
+    /// Its ranking score.
     pub score: Score,
+    /// Its Ferrari-Canny epsilon (L1).
     pub epsilon_l1: f64,
 }
 
 /// One rejection reason with its count and one example.
 #[derive(Clone, Debug, Serialize)]
 pub struct ReasonCount {
+    /// The reason code.
     pub reason: Reason,
     /// What the reason means.
     pub description: &'static str,
+    /// How many candidates it rejected.
     pub count: usize,
+    /// The first candidate it rejected.
     pub example: RejectionExample,
 }
 
@@ -689,20 +739,26 @@ pub struct ReasonCount {
 pub struct RejectionExample {
     /// Candidate number, when the rejection is of a candidate grip.
     pub candidate: Option<usize>,
+    /// Where the candidate came from.
     pub source: Source,
     /// The numbers behind the rejection, in words.
     pub detail: String,
     /// World frame, when known.
     pub position: Option<[f64; 3]>,
+    /// Approach direction (world), when known.
     pub approach: Option<[f64; 3]>,
+    /// Closing direction (world), when known.
     pub closing: Option<[f64; 3]>,
+    /// Opening (m), when known.
     pub width: Option<f64>,
 }
 
 /// Rejected candidates, by reason (most frequent first, then by reason code).
 #[derive(Clone, Debug, Default, Serialize)]
 pub struct Rejected {
+    /// How many candidates were rejected in all.
     pub total: usize,
+    /// One entry per reason.
     pub by_reason: Vec<ReasonCount>,
 }
 
@@ -713,8 +769,11 @@ pub struct CandidateCounts {
     pub facets: usize,
     /// Facet pairs facing each other across the object (step 1.1).
     pub facing_facet_pairs: usize,
+    /// Face pairs a jaw could close on.
     pub face_pairs: usize,
+    /// Antipodal point pairs on curved surfaces.
     pub antipodal_pairs: usize,
+    /// Contact triples (three-contact grasps).
     pub triples: usize,
     /// Grips: pairs (or triples) times approach directions (step 1.2).
     pub grips: usize,
@@ -735,9 +794,11 @@ pub struct CandidateCounts {
 pub enum Phase {
     /// The open hand moves from the pre-grasp pose along v_a to the grip pose.
     Approach {
+        /// The phase in one sentence.
         summary: String,
         /// Pre-grasp position of g (world).
         pre_grasp_position: [f64; 3],
+        /// Unit direction of the approach (world).
         direction: [f64; 3],
         /// Distance travelled (m).
         standoff: f64,
@@ -748,6 +809,7 @@ pub enum Phase {
     },
     /// The fingers close until they touch.
     InitialTouch {
+        /// The phase in one sentence.
         summary: String,
         /// The finger(s) that touch first.
         first: Vec<String>,
@@ -758,10 +820,12 @@ pub enum Phase {
     },
     /// The fingers start to squeeze: the part may move if the forces are not collinear.
     InitialGrab {
+        /// The phase in one sentence.
         summary: String,
         /// Fearing's force angles at the two contacts (rad, counter-clockwise from the face
         /// normal, in the plane of the squeeze line and the normals); two opposed pads only.
         alpha: Option<[f64; 2]>,
+        /// atan mu (rad).
         friction_angle: f64,
         /// The force-angle curve as the part turns by beta (Thapa's figures 6-7).
         curve: Option<ForceAngleCurve>,
@@ -774,11 +838,13 @@ pub enum Phase {
     },
     /// The fingers hold the part with the squeeze force.
     StableGrasp {
+        /// The phase in one sentence.
         summary: String,
         /// Squeeze per finger (N).
         force: f64,
         /// Sum over the fingers (N).
         total_force: f64,
+        /// The most the hand may squeeze (N).
         force_limit: f64,
         /// Least normal forces that hold the load with every force in its exact friction cone
         /// (second-order cone programme), as a check on the formula.
@@ -793,6 +859,7 @@ pub struct DistributionCheck {
     pub status: String,
     /// Largest normal force (N).
     pub max_normal: f64,
+    /// Sum of the normal forces (N).
     pub total_normal: f64,
     /// The load the check held: m (g + a) S + disturbance (N), along -z.
     pub load: f64,
@@ -805,7 +872,9 @@ pub struct MoveitGrasp {
     pub frame_id: &'static str,
     /// The gripper frame at the grip (see `grip.orientation` for its axes).
     pub grasp_pose: Pose,
+    /// The approach from the pre-grasp pose.
     pub pre_grasp_approach: GripperTranslation,
+    /// The retreat after the grasp.
     pub post_grasp_retreat: GripperTranslation,
     /// Opening before the grasp (m).
     pub pre_grasp_posture: Posture,
@@ -822,13 +891,16 @@ pub struct MoveitGrasp {
 pub struct GripperTranslation {
     /// Unit direction of motion (world).
     pub direction: [f64; 3],
+    /// The distance the motion should cover (m).
     pub desired_distance: f64,
+    /// The least distance that still counts (m).
     pub min_distance: f64,
 }
 
 /// The finger opening of a posture (the joint values depend on the gripper's driver).
 #[derive(Clone, Debug, Serialize)]
 pub struct Posture {
+    /// Finger opening (m).
     pub width: f64,
 }
 
@@ -843,7 +915,9 @@ pub struct NonPrehensile {
     pub normal: Option<[f64; 3]>,
     /// Force the hand must carry (lift) or apply (push), safety factor included (N).
     pub force: f64,
+    /// The most the hand may carry or push (N).
     pub force_limit: f64,
+    /// The hold in one sentence.
     pub summary: String,
 }
 
@@ -860,6 +934,7 @@ pub struct Drawing {
     pub bounds: [[f64; 3]; 2],
     /// The support plane's height, if there is a scene.
     pub support: Option<f64>,
+    /// The scene's obstacles.
     pub obstacles: Vec<DrawnBox>,
     /// The fingers and the palm at the grip (two-finger grips only).
     pub gripper: Vec<DrawnBox>,
@@ -869,6 +944,7 @@ pub struct Drawing {
 /// triangles, simplified.
 #[derive(Clone, Debug, Serialize)]
 pub struct Outline {
+    /// The outline's rings.
     pub rings: Vec<Ring>,
 }
 
@@ -877,13 +953,16 @@ pub struct Outline {
 pub struct Ring {
     /// A hole in the outline around it (a mug's handle seen from the side).
     pub hole: bool,
+    /// The ring's points (m).
     pub points: Vec<[f64; 2]>,
 }
 
 /// A box: an obstacle, a finger or the palm.
 #[derive(Clone, Debug, Serialize)]
 pub struct DrawnBox {
+    /// What the box is: an obstacle's name, a finger or the palm.
     pub name: String,
+    /// The box's centre (world, m).
     pub centre: [f64; 3],
     /// The box's unit axes.
     pub axes: [[f64; 3]; 3],
@@ -894,6 +973,7 @@ pub struct DrawnBox {
 /// The conventions and parameters the plan used.
 #[derive(Clone, Debug, Serialize)]
 pub struct Settings {
+    /// The friction coefficient the plan used.
     pub mu: f64,
     /// Edges of each linearised friction cone.
     pub edges: usize,
@@ -904,15 +984,21 @@ pub struct Settings {
     pub contact_model: &'static str,
     /// `uniform` (rigid pads) or `hertz` (elastic pads): the torsion capacity of rotational slip.
     pub pad_pressure: &'static str,
+    /// The safety factor S of the slip checks.
     pub safety_factor: f64,
+    /// The ranking weights.
     pub weights: Weights,
+    /// The least epsilon a grip must reach (planner.min_epsilon), if set.
     pub min_epsilon: Option<f64>,
+    /// The largest share of the hand's force a grip may need.
     pub max_force_fraction: f64,
     /// Approach distance from the pre-grasp pose (m).
     pub standoff: f64,
     /// Extra opening per side during the approach (m).
     pub approach_clearance: f64,
+    /// Approach directions tried per pair.
     pub approach_directions: usize,
+    /// Ray samples for antipodal pairs.
     pub antipodal_samples: usize,
     /// Facets merge triangles within this angle (rad).
     pub facet_tolerance: f64,
@@ -925,11 +1011,17 @@ pub struct Settings {
 /// The ranking weights (planner.weight_*).
 #[derive(Clone, Debug, Serialize)]
 pub struct Weights {
+    /// Weight of the squeeze needed.
     pub force: f64,
+    /// Weight of the distance to the centre of mass.
     pub com_distance: f64,
+    /// Weight of the contact area.
     pub contact_area: f64,
+    /// Weight of epsilon.
     pub epsilon: f64,
+    /// Weight of the twist margin.
     pub twist: f64,
+    /// Weight of the slip margin.
     pub slip: f64,
     /// The robust figure's weight (0 unless a rule sets planner.weight_robust).
     pub robust: f64,
@@ -938,8 +1030,11 @@ pub struct Weights {
 /// The origin of one planner parameter.
 #[derive(Clone, Debug, Serialize)]
 pub struct SettingSource {
+    /// The parameter (`planner.safety_factor`).
     pub name: String,
+    /// Its value.
     pub value: String,
+    /// `default`, or the rule that set it.
     pub source: String,
 }
 

@@ -37,11 +37,15 @@ pub const CONE_EDGES: usize = 8;
 /// The hand, in metres and newtons.
 #[derive(Clone, Debug)]
 pub struct HandModel {
+    /// The hand's name.
     pub name: String,
     /// `parallel_jaw`, `three_finger`, `human`, or whatever an inline hand says.
     pub kind: String,
+    /// Fingers (2 for a parallel jaw).
     pub fingers: u32,
+    /// Smallest opening (m).
     pub min_opening: f64,
+    /// Largest opening (m).
     pub max_opening: f64,
     /// Largest squeeze (a jaw's force; a human's power grip).
     pub max_force: f64,
@@ -49,11 +53,17 @@ pub struct HandModel {
     pub pinch_force: f64,
     /// [width, length].
     pub pad: [f64; 2],
+    /// The pads' material, when known.
     pub pad_material: Option<String>,
+    /// mu between pad and object.
     pub friction: f64,
+    /// Finger length (m).
     pub finger_length: f64,
+    /// Finger width (m).
     pub finger_width: f64,
+    /// Finger thickness (m).
     pub finger_thickness: f64,
+    /// Palm [x, y, z] (m).
     pub palm: [f64; 3],
 }
 
@@ -73,11 +83,17 @@ impl HandModel {
 /// The load the grip must hold.
 #[derive(Clone, Debug)]
 pub struct LoadModel {
+    /// The object's mass (kg).
     pub mass: f64,
+    /// Acceleration on top of gravity (m/s^2).
     pub acceleration: f64,
+    /// External force (N).
     pub disturbance: f64,
+    /// False when the part need not leave its support.
     pub lift: bool,
+    /// The task's name.
     pub task_name: Option<String>,
+    /// What the task does with the part.
     pub action: Option<String>,
 }
 
@@ -96,13 +112,19 @@ impl LoadModel {
 /// The planner.* parameters.
 #[derive(Clone, Debug)]
 pub struct PlannerParams {
+    /// The safety factor S.
     pub safety_factor: f64,
+    /// The ranking weights.
     pub weights: Weights,
+    /// The least epsilon a grip must reach, if set.
     pub min_epsilon: Option<f64>,
+    /// The largest share of the hand's force a grip may need.
     pub max_force_fraction: f64,
+    /// Approach distance from the pre-grasp pose (m).
     pub standoff: f64,
     /// How far above the support the hand stays at the grip (m).
     pub support_clearance: f64,
+    /// Where each value came from.
     pub sources: Vec<SettingSource>,
 }
 
