@@ -3,7 +3,7 @@
 //! The workspace is a temporary folder with a rule file, a taxonomy extension and a case; the
 //! shipped knowledge base is the context.
 
-use std::io::{BufRead, BufReader, Read, Write};
+use std::io::{BufRead, BufReader, Write};
 use std::path::{Path, PathBuf};
 use std::process::{Child, ChildStdin, Command, Stdio};
 use std::sync::mpsc::{Receiver, RecvTimeoutError, channel};
