@@ -492,17 +492,6 @@ pub enum HandPart {
     Palm,
 }
 
-impl HandPart {
-    /// The part's name in words ("finger a", "palm").
-    pub fn words(self) -> &'static str {
-        match self {
-            HandPart::FingerA => "finger a",
-            HandPart::FingerB => "finger b",
-            HandPart::Palm => "palm",
-        }
-    }
-}
-
 impl From<geometry::GripperPart> for HandPart {
     fn from(p: geometry::GripperPart) -> HandPart {
         match p {

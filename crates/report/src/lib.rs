@@ -17,7 +17,7 @@
 #![warn(missing_docs)]
 
 mod build;
-pub mod format;
+mod format;
 pub mod html;
 pub mod markdown;
 pub mod model;
