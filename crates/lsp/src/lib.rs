@@ -34,6 +34,10 @@ use dsl::check::CheckEnv;
 
 pub use server::{Server, capabilities, serve};
 
+/// The transport and protocol crates, for drivers of [`Server`] (benchmarks, tests) that build
+/// messages themselves.
+pub use {lsp_server, lsp_types};
+
 /// What the server checks against.
 #[derive(Clone, Debug, Default)]
 pub struct Config {
