@@ -426,28 +426,12 @@ fn legend(svg: &mut Svg, y: f64, views: &Views) {
     );
     item2(
         svg,
-        &|s, x, y| {
-            s.rect(
-                x,
-                y - 6.0,
-                18.0,
-                12.0,
-                "fill=\"#f3efe6\" stroke=\"#7a6a4a\"",
-            )
-        },
+        &swatch("fill=\"#f3efe6\" stroke=\"#7a6a4a\"".to_string()),
         "support",
     );
     item2(
         svg,
-        &|s, x, y| {
-            s.rect(
-                x,
-                y - 6.0,
-                18.0,
-                12.0,
-                "fill=\"#e2e2e2\" stroke=\"#777777\"",
-            )
-        },
+        &swatch("fill=\"#e2e2e2\" stroke=\"#777777\"".to_string()),
         "obstacle",
     );
 }
