@@ -29,7 +29,6 @@ pub use evaluation;
 pub use geometry;
 pub use kb;
 pub use lsp;
-pub use lsp;
 pub use mechanics;
 pub use planner;
 pub use problem;
