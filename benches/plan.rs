@@ -90,7 +90,13 @@ fn bench(c: &mut Criterion) {
         if let Some(model) = problem.model.as_ref() {
             let placement = Placement::of(&problem, model);
             g.bench_function(format!("{name}: drawing"), |b| {
-                b.iter(|| drawing::scene_drawing(black_box(model), black_box(&placement), &problem.obstacles))
+                b.iter(|| {
+                    drawing::scene_drawing(
+                        black_box(model),
+                        black_box(&placement),
+                        &problem.obstacles,
+                    )
+                })
             });
         }
         g.bench_function(format!("{name}: infer + plan"), |b| {
