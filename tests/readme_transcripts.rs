@@ -17,41 +17,6 @@ const NOT_RUN: &[(&str, &str)] = &[(
     "block.grasp is described in a comment, not shipped",
 )];
 
-/// Transcripts whose README text is known to be stale (the command's output changed and the
-/// README was not refreshed yet), by their first command. They are run and compared like the
-/// others (the first command exactly), but a difference is reported instead of failing; one that matches again fails the test
-/// until it is taken off this list, so the list can only shrink.
-const DRIFTED: &[(&str, &str)] = &[
-    (
-        "prehensile plan examples/mug.grasp",
-        "the planner's grip, alternatives and rejections changed",
-    ),
-    (
-        "prehensile choose examples/hammer.grasp",
-        "choose prints probabilities, the ranking and the planner's slots",
-    ),
-    (
-        "prehensile evaluate tests/data/human/yale_calibration.csv --rows none",
-        "the log-loss uses the engine's probability",
-    ),
-    (
-        "prehensile calibrate tests/data/human/yale_calibration.csv",
-        "calibration fits the Feix taxonomy",
-    ),
-    (
-        "prehensile choose examples/pen.grasp --taxonomy feix",
-        "probabilities changed",
-    ),
-    (
-        "cat pen.repl",
-        "examples/pen.grasp's task and the choice changed",
-    ),
-    (
-        "prehensile choose tests/data/kb/problems/marble.grasp --kb tests/data/kb/mini",
-        "choose prints a probability",
-    ),
-];
-
 #[derive(Debug)]
 struct Transcript {
     /// 1-based line of the fence in README.md.
@@ -232,27 +197,9 @@ fn readme_transcripts_are_real_output() {
             actual.into(),
             pattern(&expected).into(),
         );
-        let drifted = DRIFTED.iter().any(|(f, _)| t.steps[0].0 == *f);
-        match (result, drifted) {
-            (Err(e), false) => {
-                failures.push(format!("README.md:{} `{}`:\n{e}", t.line, t.steps[0].0))
-            }
-            (Err(_), true) => eprintln!(
-                "README.md:{} `{}`: stale (listed in DRIFTED)",
-                t.line, t.steps[0].0
-            ),
-            (Ok(()), true) => failures.push(format!(
-                "README.md:{} `{}` matches the real output again: take it off DRIFTED",
-                t.line, t.steps[0].0
-            )),
-            (Ok(()), false) => {}
+        if let Err(e) = result {
+            failures.push(format!("README.md:{} `{}`:\n{e}", t.line, t.steps[0].0));
         }
-    }
-    for (first, why) in DRIFTED {
-        assert!(
-            all.iter().any(|t| t.steps[0].0 == *first),
-            "DRIFTED names `{first}` ({why}), which the README no longer has"
-        );
     }
     assert!(ran >= 15, "ran only {ran} transcripts");
     assert!(
