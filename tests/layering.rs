@@ -918,3 +918,48 @@ fn units_and_dsl_use_nothing_above_them() {
         vec![(2, "engine::Value"), (3, "kb::KnowledgeBase")]
     );
 }
+
+#[test]
+fn architecture_md_maps_every_source_file() {
+    let doc = fs::read_to_string(root().join("ARCHITECTURE.md")).expect("ARCHITECTURE.md");
+    let section = doc
+        .split("## Map")
+        .nth(1)
+        .and_then(|s| s.split("\n## ").next())
+        .expect("ARCHITECTURE.md has a `## Map` section");
+    // "- **`crates/dsl`** ..." opens a crate, "- **`src/`** ..." the root crate; "  - `ast.rs`: ..."
+    // names one of its files.
+    let mut listed = BTreeSet::new();
+    let mut current = String::new();
+    for line in section.lines() {
+        if let Some(rest) = line.strip_prefix("- **`") {
+            current = rest
+                .split('`')
+                .next()
+                .unwrap_or_default()
+                .trim_end_matches('/')
+                .to_string();
+        } else if let Some(rest) = line.strip_prefix("  - `") {
+            let file = rest.split('`').next().unwrap_or_default();
+            let dir = if current == "src" {
+                "src".to_string()
+            } else {
+                format!("{current}/src")
+            };
+            listed.insert(format!("{dir}/{file}"));
+        }
+    }
+    let mut actual = BTreeSet::new();
+    for (_, _, _, shown, _) in product_files() {
+        if shown.starts_with("crates/") && shown.ends_with("/src/lib.rs") {
+            continue; // the crate's own line describes its lib.rs
+        }
+        actual.insert(shown);
+    }
+    let missing: Vec<&String> = actual.difference(&listed).collect();
+    let stale: Vec<&String> = listed.difference(&actual).collect();
+    assert!(
+        missing.is_empty() && stale.is_empty(),
+        "ARCHITECTURE.md's map against the source files:\nnot in the map: {missing:?}\nin the map but gone: {stale:?}"
+    );
+}

@@ -1,3 +1,5 @@
+//! Unit tests of taxonomy trees: building from blocks, queries, mappings and renderings.
+
 use super::*;
 use dsl::ast::{Ident, NodeDecl, NodeKeyword, Path, Span, StrLit, TaxonomyDecl};
 
