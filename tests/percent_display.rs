@@ -3,14 +3,16 @@
 //! plain fractions. Runs on the shipped knowledge base, where task.dexterity and
 //! task.sensitivity are `percent`.
 
-use std::io::Write;
 use std::path::Path;
-use std::process::{Command, Output, Stdio};
+use std::process::Output;
 
 use prehensile::builtins::registry;
 use prehensile::engine::{Inference, RunOptions, Session};
 use prehensile::kb::KnowledgeBase;
 use prehensile::problem::{LoadOptions, Problem, load_file};
+
+#[path = "support/cli.rs"]
+mod cli;
 
 const PEN: &str = "examples/pen.grasp";
 /// Dexterity 60%, sensitivity written as the fraction 0.4.
@@ -104,18 +106,7 @@ fn how_facts_print_changes_no_value_and_no_json() {
 }
 
 fn run(args: &[&str], stdin: Option<&str>) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_prehensile"))
-        .current_dir(root())
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary starts");
-    if let Some(mut i) = child.stdin.take() {
-        let _ = i.write_all(stdin.unwrap_or("").as_bytes());
-    }
-    child.wait_with_output().expect("the binary ends")
+    cli::run_with_input(args, stdin.unwrap_or(""))
 }
 
 fn stdout(o: &Output) -> String {

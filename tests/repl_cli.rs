@@ -5,25 +5,15 @@ use std::io::{BufRead, BufReader, Write};
 use std::path::Path;
 use std::process::{Child, ChildStdin, Command, Output, Stdio};
 
+#[path = "support/cli.rs"]
+mod cli;
+
 fn root() -> &'static Path {
     Path::new(env!("CARGO_MANIFEST_DIR"))
 }
 
 fn repl(args: &[&str], stdin: &str) -> Output {
-    let mut child = Command::new(env!("CARGO_BIN_EXE_prehensile"))
-        .current_dir(root())
-        .arg("repl")
-        .args(args)
-        .stdin(Stdio::piped())
-        .stdout(Stdio::piped())
-        .stderr(Stdio::piped())
-        .spawn()
-        .expect("the binary starts");
-    if let Some(mut i) = child.stdin.take() {
-        // A session that stops early (a bad --kb, `quit`) closes its input: not an error here.
-        let _ = i.write_all(stdin.as_bytes());
-    }
-    child.wait_with_output().expect("the binary ends")
+    cli::run_with_input(&[&["repl"], args].concat(), stdin)
 }
 
 fn text(b: &[u8]) -> String {
